@@ -1,0 +1,87 @@
+# lcebeam -- build, run, test, benchmark, plot.
+#   make run CASE=bend [ARGS='--set k=v ...']   run data/CASE.scene into out/CASE/
+#   make test                                    build and run every Check suite
+#   make asan test                               the same under ASan + UBSan
+#   make bench | make plots | make fuzz FUZZ_SECONDS=600
+CC      ?= gcc
+PKGS    := lapacke openblas check
+# Recursive on purpose: evaluated after `deps` has installed pkg-config on a fresh machine.
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs lapacke openblas 2>/dev/null)
+CHECK_LIBS = $(shell pkg-config --libs check 2>/dev/null)
+WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+           -Wpointer-arith -Wcast-qual -Wundef
+OPT     ?= -O2
+CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) -Iinclude $(PKG_CFLAGS) $(SAN)
+LDLIBS_ALL = $(PKG_LIBS) -lm $(SAN)
+
+BUILD   := build
+ifneq ($(filter asan,$(MAKECMDGOALS)),)
+  SAN   := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+  BUILD := build-asan
+endif
+
+SRC      := $(filter-out src/main.c,$(wildcard src/*.c))
+OBJ      := $(SRC:src/%.c=$(BUILD)/obj/%.o)
+LIB      := $(BUILD)/liblce.a
+BIN      := bin/lcebeam
+ifneq ($(BUILD),build)
+  BIN    := $(BUILD)/bin/lcebeam
+endif
+TESTSRC  := $(wildcard tests/test_*.c)
+TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)
+TESTUTIL := $(wildcard tests/util_*.c)
+
+CASE    ?= bend
+ARGS    ?=
+
+.PHONY: all deps deps-plots run test asan bench plots fuzz clean
+all: $(BIN)
+
+# Install what a fresh Debian lacks (as root), or say exactly what to run.
+deps:
+	@./.ci/deps.sh liblapacke-dev libopenblas-dev check pkg-config
+
+deps-plots:
+	@./.ci/deps.sh gnuplot-nox
+
+$(BUILD)/obj/%.o: src/%.c $(wildcard include/*.h) | deps
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+$(LIB): $(OBJ)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
+$(BIN): src/main.c $(LIB) $(wildcard include/*.h) | deps
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) src/main.c $(LIB) $(LDLIBS_ALL) -o $@
+
+$(BUILD)/tests/%: tests/%.c $(TESTUTIL) $(wildcard tests/*.h) $(LIB) | deps
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -Itests $< $(TESTUTIL) $(LIB) $(CHECK_LIBS) $(LDLIBS_ALL) -o $@
+
+run: $(BIN)
+	$(BIN) run data/$(CASE).scene --out out/$(CASE) $(ARGS)
+
+test: $(BIN) $(TESTBIN)
+	@LCE_BIN=$(BIN) ./tests/run.sh $(TESTBIN)
+
+asan: $(BIN) $(TESTBIN)
+
+bench: $(BIN)
+	OPENBLAS_NUM_THREADS=1 ./plots/bench.sh $(BIN)
+
+plots: $(BIN) | deps-plots
+	./plots/make_plots.sh $(BIN)
+
+FUZZ_SECONDS ?= 60
+fuzz: | deps
+	@mkdir -p $(BUILD)/fuzz
+	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude \
+	  -fsanitize=fuzzer,address,undefined tests/fuzz_params.c src/params.c -lm -o $(BUILD)/fuzz/fuzz_params
+	mkdir -p tests/corpus
+	$(BUILD)/fuzz/fuzz_params -max_total_time=$(FUZZ_SECONDS) -max_len=4096 tests/corpus data
+
+clean:
+	rm -rf build build-asan bin out

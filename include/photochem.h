@@ -1,0 +1,49 @@
+/* photochem.h -- Beer-Lambert attenuation (eq. 5) and the cis fraction (eq. 2) on
+ * n_z equal layers through the thickness of each of n_cs cross-sections; the heat
+ * source of eq. (4); the strain moments of eqs. (10)-(11).
+ *
+ * Layout: a[i*n_z + j], cross-section i, layer j; j = 0 is the bottom layer
+ * (z in [-h/2, -h/2+dz]), j = n_z-1 the top; dz = h/n_z; layer centres
+ * z_j = -h/2 + (j + 1/2) dz.  Values are layer averages.
+ */
+#ifndef LCE_PHOTOCHEM_H
+#define LCE_PHOTOCHEM_H
+
+#include "params.h"
+
+typedef struct {
+    int n_cs, n_z;
+    double dz;                /* layer thickness [m] */
+    double *nc0;              /* n_c at the start of the step [n_cs*n_z] */
+    double *nc;               /* n_c at the end of the step (current iterate) */
+    double *J;                /* layer-average intensity at the end of the step [W/m^2] */
+    double *H;                /* heat source (eq. 4), layer and time average over the step [W/m^3] */
+    double *scratch;          /* private work space */
+    const lce_params *p;
+} lce_photo;
+
+/* All memory is taken here; n_c = 0 everywhere (SCENES.md). NULL on failure. */
+lce_photo *lce_photo_alloc(const lce_params *p, int n_cs);
+void lce_photo_free(lce_photo *ph);
+
+/* Advance eq. (2) over [t, t+dt] from nc0 to nc, with the light entering cross-section i
+ * through face0[i] with Jsurf0[i] at the start of the step and through face1[i] with
+ * Jsurf1[i] at its end (both for the light phase of this step; see light.h).
+ * Second order in dt; fills nc, J, H.  May be called many times for one step
+ * (staggered iteration): it always restarts from nc0.  Returns LCE_OK or LCE_ENAN. */
+int lce_photo_step(lce_photo *ph, double dt, const double *Jsurf0, const signed char *face0,
+                   const double *Jsurf1, const signed char *face1);
+
+/* Accept the step: nc0 <- nc. */
+void lce_photo_accept(lce_photo *ph);
+
+/* Strain moments per cross-section from layer values of n_c and T (T may be NULL when
+ * effects = chemical; the thermal term is dropped for chemical, the chemical term for
+ * thermal): eps_p = -C_ch n_c - C_th (T - T_0) (eq. 1),
+ *   eps_bar[i] = <eps_p>            (spontaneous extension, eq. 10)
+ *   kappa_s[i] = (A/I) <-z eps_p>   (spontaneous curvature [1/m], eq. 11)
+ * with the thickness quadrature consistent with the layers. */
+void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
+                      const double *T, double *eps_bar, double *kappa_s);
+
+#endif

@@ -1,0 +1,55 @@
+/* rod.h -- extensible planar Kirchhoff rod (eqs. 6-11, Table 1): quasi-static
+ * equilibrium or Newmark (average acceleration) dynamics, Newton with an analytic
+ * Jacobian in LAPACK band storage, banded LU (linalg.h).
+ *
+ * Input per element e (between nodes e and e+1): spontaneous extension eps_bar[e] =
+ * <eps_p> and spontaneous curvature kappa_s[e] = (A/I)<-z eps_p>, element averages.
+ * Output: nodal shape (x, y, theta), element stretch, curvature, internal force f and
+ * moment M, energies.  Discretization: see rod.c's header.
+ */
+#ifndef LCE_ROD_H
+#define LCE_ROD_H
+
+#include "linalg.h"
+#include "params.h"
+
+typedef struct {
+    int n_s;                    /* elements; nodes 0..n_s (node 0 clamped) */
+    const lce_params *p;
+    double *S;                  /* node reference coordinates [m] [n_s+1] */
+    /* state at the end of the step being computed (after lce_rod_step) */
+    double *x, *y, *theta;      /* nodes [m], [rad] */
+    double *vx, *vy, *omega;    /* nodal velocities (dynamic mode) */
+    double *ax, *ay, *alpha;    /* nodal accelerations (dynamic mode) */
+    double *fx, *fy;            /* internal force per element [N] */
+    double *stretch, *kappa;    /* per element: lambda [-], curvature [1/m] */
+    double *M;                  /* per element: bending moment [N m] */
+    double E_kin, E_el;         /* [J]; E_el from the spontaneous state; E_grav below */
+    double E_grav;              /* potential of gravity [J] (0 without gravity) */
+    int newton_iters;           /* of the last lce_rod_step */
+    long newton_total;          /* over the run */
+    double residual;            /* final scaled residual norm of the last step */
+    void *priv;                 /* private: start-of-step state, band matrix, scratch */
+} lce_rod;
+
+/* Allocate for the mesh S[0..n_s] (S[0] = 0, S[n_s] = L, increasing).  The initial state
+ * is at rest: straight, or the uniform-curvature arc of tip_angle0 (SCENES.md).
+ * All memory is taken here.  NULL on failure. */
+lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s);
+void lce_rod_free(lce_rod *r);
+
+/* Solve for the state at t + dt from the accepted state at t: equilibrium with the given
+ * eps_bar, kappa_s (inertia = off; dt is then unused except as a hint), or one Newmark
+ * step (inertia = on).  May be called many times for one step (staggered iteration);
+ * each call restarts from the accepted state, using the last result as Newton's initial
+ * guess.  LCE_OK, LCE_ENEWTON, LCE_ENAN or LCE_ELAPACK (state then unspecified until
+ * the next call). */
+int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s);
+
+/* Accept the step: the computed state becomes the start of the next one. */
+void lce_rod_accept(lce_rod *r);
+
+/* Undo a failed step: the computed state is reset to the accepted one. */
+void lce_rod_reject(lce_rod *r);
+
+#endif

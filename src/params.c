@@ -1,0 +1,402 @@
+/* params.c -- the scene table, its parser, validation and printer.
+ *
+ * One table (KEYS) holds every key: type, default, valid range.  The parser reads
+ * "key = value" lines ('#' starts a comment, CRLF and a UTF-8 BOM accepted) and rejects
+ * anything else with one line "FILE:LINE: key 'x': reason".
+ */
+#include "params.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define MAX_FILE_BYTES (16L << 20)
+
+typedef enum { K_DBL, K_INT, K_ENUM, K_BOOL } kind_t;
+
+typedef struct {
+    const char *name;
+    kind_t kind;
+    size_t off;
+    double def;
+    double lo, hi;       /* valid range */
+    int lo_open;         /* 1: value must be > lo */
+    const char *const *words; /* K_ENUM: NULL-terminated names, index = value */
+} key_t_;
+
+static const char *const BC_WORDS[] = {"clamped-clamped", "clamped-free", NULL};
+static const char *const FX_WORDS[] = {"both", "chemical", "thermal", NULL};
+static const char *const HEAT_WORDS[] = {"auto", "cn", "lumped", NULL};
+static const char *const BOOL_WORDS[] = {"off", "on", NULL};
+
+#define D(n, def, lo, hi, open) {#n, K_DBL, offsetof(lce_params, n), def, lo, hi, open, NULL}
+#define I(n, def, lo, hi) {#n, K_INT, offsetof(lce_params, n), def, lo, hi, 0, NULL}
+#define EN(n, def, w) {#n, K_ENUM, offsetof(lce_params, n), def, 0, 0, 0, w}
+#define B(n, def) {#n, K_BOOL, offsetof(lce_params, n), def, 0, 1, 0, BOOL_WORDS}
+
+/* Order = order of `lcebeam params` output. Defaults: SCENES.md / Table 2. */
+static const key_t_ KEYS[] = {
+    D(L, 5e-3, 0, 10, 1), D(w, 5e-3, 0, 10, 1), D(h, 10e-6, 0, 1, 1),
+    D(E, 100e6, 0, 1e13, 1), D(rho, 1200, 0, 1e5, 1),
+    D(tau, 1e4, 0, 1e15, 1), D(Gamma, 1e-3, 0, 1e6, 0), D(d, 8e-6, 0, 10, 1),
+    D(zeta, 12.5e4, 0, 1e12, 0), D(C_th, 3e-4, 0, 1, 0), D(C_ch, 8e-3, 0, 1, 0),
+    D(c_s, 1666, 0, 1e8, 1), D(k_a, 0.2, 0, 1e5, 1), D(h_c, 25, 0, 1e8, 0),
+    D(T_env, 296, 0, 1e4, 1), D(T_0, 296, 0, 1e4, 1), D(U_minus_Delta, 0, -1e12, 1e12, 0),
+    D(J, 400, 0, 1e9, 0), D(alpha, 0, -100, 100, 0),
+    D(lit_from, 0, 0, 1, 0), D(lit_to, 1, 0, 1, 0),
+    D(pulse_on, 0, 0, 1e9, 0), D(pulse_off, 0, 0, 1e9, 0),
+    EN(bc, LCE_BC_CLAMPED_FREE, BC_WORDS), EN(effects, LCE_FX_BOTH, FX_WORDS),
+    B(decay, 0), B(inertia, 0),
+    D(tip_angle0, 0, -6.3, 6.3, 0), D(gravity, 0, -1e4, 1e4, 0), D(damping, 0, 0, 1e9, 0),
+    D(t_end, 1, 0, 1e9, 1), D(dt_out, 0.05, 0, 1e9, 1), D(dt_shape, 0, 0, 1e9, 0),
+    D(probe_S, 0.5, 0, 1, 0),
+    I(n_s, 40, 1, 100000), I(n_z, 16, 1, 10000), D(mesh_grade, 1, 1, 1e4, 0),
+    D(dt, 0.05, 0, 1e6, 1), D(dt_min, 1e-9, 0, 1e3, 1), B(adapt, 1),
+    D(rtol, 1e-4, 0, 1, 1), D(atol, 1e-8, 0, 1, 1),
+    D(split_tol, 1e-9, 0, 1, 1), I(split_max, 30, 1, 10000),
+    EN(heat_model, LCE_HEAT_AUTO, HEAT_WORDS),
+};
+#define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
+_Static_assert(sizeof KEYS / sizeof KEYS[0] <= LCE_PARAMS_MAXKEYS, "raise LCE_PARAMS_MAXKEYS");
+
+int lce_params_nkeys(void) { return NKEYS; }
+const char *lce_params_key(int i) { return (i >= 0 && i < NKEYS) ? KEYS[i].name : NULL; }
+
+static double *dptr(lce_params *p, int k) { return (double *)((char *)p + KEYS[k].off); }
+static int *iptr(lce_params *p, int k) { return (int *)((char *)p + KEYS[k].off); }
+static double dget(const lce_params *p, int k) { return *(const double *)((const char *)p + KEYS[k].off); }
+static int iget(const lce_params *p, int k) { return *(const int *)((const char *)p + KEYS[k].off); }
+
+void lce_params_defaults(lce_params *p)
+{
+    memset(p, 0, sizeof *p);
+    for (int k = 0; k < NKEYS; k++) {
+        if (KEYS[k].kind == K_DBL) *dptr(p, k) = KEYS[k].def;
+        else *iptr(p, k) = (int)KEYS[k].def;
+    }
+    snprintf(p->name, sizeof p->name, "scene");
+}
+
+static int find_key(const char *name, size_t len)
+{
+    for (int k = 0; k < NKEYS; k++)
+        if (strlen(KEYS[k].name) == len && memcmp(KEYS[k].name, name, len) == 0) return k;
+    return -1;
+}
+
+/* Quote at most 40 bytes of s[0..len) for a one-line message: non-printables escaped. */
+static void quote(char *out, size_t outlen, const char *s, size_t len)
+{
+    size_t o = 0;
+    for (size_t i = 0; i < len && o + 5 < outlen; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if (i >= 40) { o += (size_t)snprintf(out + o, outlen - o, "..."); break; }
+        if (c >= 32 && c < 127) out[o++] = (char)c;
+        else o += (size_t)snprintf(out + o, outlen - o, "\\x%02x", c);
+    }
+    out[o < outlen ? o : outlen - 1] = '\0';
+}
+
+typedef struct {
+    const char *file; /* NULL: command line */
+    int line;
+    char *err;
+    size_t errlen;
+} where_t;
+
+static int fail(const where_t *w, const char *key, size_t keylen, const char *fmt, ...)
+{
+    char q[200], reason[300];
+    va_list ap;
+    quote(q, sizeof q, key, keylen);
+    va_start(ap, fmt);
+    vsnprintf(reason, sizeof reason, fmt, ap);
+    va_end(ap);
+    if (!w->err || w->errlen == 0) return LCE_EPARSE;
+    if (!w->file) snprintf(w->err, w->errlen, "--set: key '%s': %s", q, reason);
+    else if (w->line > 0) snprintf(w->err, w->errlen, "%s:%d: key '%s': %s", w->file, w->line, q, reason);
+    else snprintf(w->err, w->errlen, "%s: key '%s': %s", w->file, q, reason);
+    return LCE_EPARSE;
+}
+
+static int range_ok(const key_t_ *k, double v)
+{
+    if (k->lo_open ? !(v > k->lo) : !(v >= k->lo)) return 0;
+    return v <= k->hi;
+}
+
+static void range_text(const key_t_ *k, char *buf, size_t len)
+{
+    snprintf(buf, len, "must be %s %.6g and <= %.6g", k->lo_open ? ">" : ">=", k->lo, k->hi);
+}
+
+/* Parse value v[0..vlen) for key k into p. */
+static int set_value(lce_params *p, int k, const char *v, size_t vlen, const where_t *w)
+{
+    const key_t_ *key = &KEYS[k];
+    size_t nlen = strlen(key->name);
+    char buf[128], q[200], rng[120];
+    if (vlen == 0) return fail(w, key->name, nlen, "missing value");
+    quote(q, sizeof q, v, vlen);
+    if (key->kind == K_ENUM || key->kind == K_BOOL) {
+        for (int i = 0; key->words[i]; i++)
+            if (strlen(key->words[i]) == vlen && memcmp(key->words[i], v, vlen) == 0) {
+                *iptr(p, k) = i;
+                return LCE_OK;
+            }
+        char list[160] = "";
+        for (int i = 0; key->words[i]; i++) {
+            strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+            strncat(list, key->words[i], sizeof list - strlen(list) - 1);
+        }
+        return fail(w, key->name, nlen, "unknown word '%s' (one of: %s)", q, list);
+    }
+    if (vlen >= sizeof buf) return fail(w, key->name, nlen, "not a number: '%s'", q);
+    memcpy(buf, v, vlen);
+    buf[vlen] = '\0';
+    char *end = NULL;
+    errno = 0;
+    if (key->kind == K_INT) {
+        long x = strtol(buf, &end, 10);
+        if (end == buf) return fail(w, key->name, nlen, "not an integer: '%s'", q);
+        if (*end) return fail(w, key->name, nlen, "trailing garbage after the integer: '%s'", q);
+        if (errno == ERANGE || x < (long)key->lo || x > (long)key->hi) {
+            range_text(key, rng, sizeof rng);
+            return fail(w, key->name, nlen, "%s out of range: %s", q, rng);
+        }
+        *iptr(p, k) = (int)x;
+        return LCE_OK;
+    }
+    double x = strtod(buf, &end);
+    if (end == buf) return fail(w, key->name, nlen, "not a number: '%s'", q);
+    if (*end) return fail(w, key->name, nlen, "trailing garbage after the number: '%s'", q);
+    if (!isfinite(x)) return fail(w, key->name, nlen, "not a finite number: '%s'", q);
+    if (errno == ERANGE) return fail(w, key->name, nlen, "'%s' cannot be represented as a double", q);
+    if (!range_ok(key, x)) {
+        range_text(key, rng, sizeof rng);
+        return fail(w, key->name, nlen, "%s out of range: %s", q, rng);
+    }
+    *dptr(p, k) = x;
+    return LCE_OK;
+}
+
+static int is_space(char c) { return c == ' ' || c == '\t'; }
+
+static int is_keychar(char c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+/* One "key = value" (comment already removed, line already trimmed of CR). */
+static int parse_assignment(lce_params *p, const char *s, size_t len, const where_t *w, int *seen)
+{
+    size_t a = 0, b = len;
+    while (a < b && is_space(s[a])) a++;
+    while (b > a && is_space(s[b - 1])) b--;
+    if (a == b) return 1; /* blank */
+    const char *eq = memchr(s + a, '=', b - a);
+    size_t kend = eq ? (size_t)(eq - s) : b;
+    size_t ka = a, kb = kend;
+    while (kb > ka && is_space(s[kb - 1])) kb--;
+    if (!eq) {
+        size_t we = ka;
+        while (we < b && !is_space(s[we])) we++;
+        return fail(w, s + ka, we - ka, "missing '=' (expected 'key = value')");
+    }
+    if (kb == ka) return fail(w, "", 0, "missing key name before '='");
+    for (size_t i = ka; i < kb; i++)
+        if (!is_keychar(s[i])) return fail(w, s + ka, kb - ka, "unknown key (bad character in key name)");
+    int k = find_key(s + ka, kb - ka);
+    if (k < 0) return fail(w, s + ka, kb - ka, "unknown key");
+    size_t va = kend + 1, vb = b;
+    while (va < vb && is_space(s[va])) va++;
+    if (memchr(s + va, '=', vb - va)) return fail(w, s + ka, kb - ka, "more than one '=' on the line");
+    if (seen && seen[k]) {
+        return fail(w, s + ka, kb - ka, "duplicate key (first set on line %d)", seen[k]);
+    }
+    int rc = set_value(p, k, s + va, vb - va, w);
+    if (rc != LCE_OK) return rc;
+    if (seen) seen[k] = w->line;
+    p->line_of[k] = w->file ? w->line : -1;
+    return LCE_OK;
+}
+
+static void set_name(lce_params *p, const char *path)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    size_t n = strlen(base);
+    if (n > 6 && strcmp(base + n - 6, ".scene") == 0) n -= 6;
+    if (n >= sizeof p->name) n = sizeof p->name - 1;
+    memcpy(p->name, base, n);
+    p->name[n] = '\0';
+    snprintf(p->file, sizeof p->file, "%s", path);
+}
+
+int lce_params_read_buffer(lce_params *p, const char *name, const char *buf, size_t len,
+                           char *err, size_t errlen)
+{
+    where_t w = {name, 0, err, errlen};
+    int seen[LCE_PARAMS_MAXKEYS] = {0};
+    size_t pos = 0;
+    int nset = 0;
+    set_name(p, name);
+    if (len >= 3 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0) pos = 3;
+    while (pos < len) {
+        w.line++;
+        const char *nl = memchr(buf + pos, '\n', len - pos);
+        size_t end = nl ? (size_t)(nl - buf) : len;
+        size_t l = end - pos;
+        const char *s = buf + pos;
+        if (l > 0 && s[l - 1] == '\r') l--;
+        if (memchr(s, '\0', l)) return fail(&w, "", 0, "binary data (NUL byte) in the scene file");
+        for (size_t i = 0; i < l; i++) {
+            unsigned char c = (unsigned char)s[i];
+            if (c < 32 && c != '\t') return fail(&w, "", 0, "control character 0x%02x in the line", c);
+        }
+        const char *hash = memchr(s, '#', l);
+        if (hash) l = (size_t)(hash - s);
+        int rc = parse_assignment(p, s, l, &w, seen);
+        if (rc < 0) return rc;
+        if (rc == LCE_OK) nset++;
+        pos = end + 1;
+    }
+    if (nset == 0) {
+        snprintf(err, errlen, "%s: empty scene (no 'key = value' line)", name);
+        return LCE_EPARSE;
+    }
+    return LCE_OK;
+}
+
+int lce_params_read_file(lce_params *p, const char *path, char *err, size_t errlen)
+{
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return LCE_EPARSE;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(EISDIR));
+        return LCE_EPARSE;
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return LCE_EPARSE;
+    }
+    char *buf = malloc((size_t)MAX_FILE_BYTES + 1);
+    if (!buf) {
+        fclose(f);
+        snprintf(err, errlen, "%s: cannot read: out of memory", path);
+        return LCE_ENOMEM;
+    }
+    size_t n = fread(buf, 1, (size_t)MAX_FILE_BYTES + 1, f);
+    int rerr = ferror(f);
+    fclose(f);
+    if (rerr) {
+        free(buf);
+        snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno ? errno : EIO));
+        return LCE_EPARSE;
+    }
+    if (n > (size_t)MAX_FILE_BYTES) {
+        free(buf);
+        snprintf(err, errlen, "%s: cannot read: larger than %ld bytes", path, MAX_FILE_BYTES);
+        return LCE_EPARSE;
+    }
+    int rc = lce_params_read_buffer(p, path, buf, n, err, errlen);
+    free(buf);
+    return rc;
+}
+
+int lce_params_set(lce_params *p, const char *kv, char *err, size_t errlen)
+{
+    where_t w = {NULL, 0, err, errlen};
+    size_t len = strlen(kv);
+    for (size_t i = 0; i < len; i++)
+        if ((unsigned char)kv[i] < 32 && kv[i] != '\t') return fail(&w, kv, len, "control character in the argument");
+    if (!memchr(kv, '=', len)) return fail(&w, kv, len, "missing '=' (expected key=value)");
+    if (memchr(kv, '#', len)) return fail(&w, kv, (size_t)((const char *)memchr(kv, '=', len) - kv), "'#' is not allowed in --set");
+    return parse_assignment(p, kv, len, &w, NULL);
+}
+
+/* Cross-key error attributed to the place where key k was last set. */
+static int cross_fail(const lce_params *p, int k, char *err, size_t errlen, const char *fmt, ...)
+{
+    char reason[300];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(reason, sizeof reason, fmt, ap);
+    va_end(ap);
+    where_t w = {p->line_of[k] < 0 ? NULL : p->file, p->line_of[k] > 0 ? p->line_of[k] : 0, err, errlen};
+    if (w.file && !w.file[0]) w.file = "(defaults)";
+    return fail(&w, KEYS[k].name, strlen(KEYS[k].name), "%s", reason);
+}
+
+static int kidx(const char *name) { return find_key(name, strlen(name)); }
+
+/* The later-set of two keys carries a cross-key error. */
+static int later(const lce_params *p, int a, int b)
+{
+    int la = p->line_of[a] < 0 ? 1 << 30 : p->line_of[a];
+    int lb = p->line_of[b] < 0 ? 1 << 30 : p->line_of[b];
+    return lb >= la ? b : a;
+}
+
+int lce_params_validate(const lce_params *p, char *err, size_t errlen)
+{
+    int kf = kidx("lit_from"), kt = kidx("lit_to");
+    if (!(p->lit_from < p->lit_to))
+        return cross_fail(p, later(p, kf, kt), err, errlen,
+                          "lit_from (%.6g) must be less than lit_to (%.6g)", p->lit_from, p->lit_to);
+    if (p->pulse_off > 0 && !(p->pulse_on > 0))
+        return cross_fail(p, kidx("pulse_on"), err, errlen, "must be > 0 when pulse_off > 0");
+    if (p->pulse_off > 0 && (p->pulse_on + p->pulse_off) * 1e7 < p->t_end)
+        return cross_fail(p, kidx("pulse_off"), err, errlen, "more than 1e7 light switches before t_end");
+    if (!(p->h < p->L))
+        return cross_fail(p, later(p, kidx("h"), kidx("L")), err, errlen, "thickness h must be less than L");
+    if ((double)p->n_s * (double)p->n_z > 4e6)
+        return cross_fail(p, later(p, kidx("n_s"), kidx("n_z")), err, errlen,
+                          "n_s*n_z = %.0f cells is more than 4e6", (double)p->n_s * p->n_z);
+    if (p->t_end / p->dt_out > 1e7)
+        return cross_fail(p, later(p, kidx("t_end"), kidx("dt_out")), err, errlen,
+                          "t_end/dt_out = %.3g history rows is more than 1e7", p->t_end / p->dt_out);
+    if (p->dt_shape > 0 && p->t_end / p->dt_shape > 1e5)
+        return cross_fail(p, kidx("dt_shape"), err, errlen, "more than 1e5 shape snapshots");
+    if (p->t_end / p->dt > 1e9)
+        return cross_fail(p, later(p, kidx("t_end"), kidx("dt")), err, errlen, "more than 1e9 steps");
+    if (p->dt_min > p->dt)
+        return cross_fail(p, later(p, kidx("dt_min"), kidx("dt")), err, errlen, "dt_min must not exceed dt");
+    if (p->bc == LCE_BC_CLAMPED_CLAMPED && p->tip_angle0 != 0)
+        return cross_fail(p, kidx("tip_angle0"), err, errlen, "needs bc = clamped-free");
+    return LCE_OK;
+}
+
+int lce_params_format(const lce_params *p, int k, char *buf, size_t len)
+{
+    if (k < 0 || k >= NKEYS) return -1;
+    switch (KEYS[k].kind) {
+    case K_DBL: return snprintf(buf, len, "%.17g", dget(p, k));
+    case K_INT: return snprintf(buf, len, "%d", iget(p, k));
+    default: {
+        int v = iget(p, k);
+        return snprintf(buf, len, "%s", (v >= 0 && KEYS[k].words[v]) ? KEYS[k].words[v] : "?");
+    }
+    }
+}
+
+int lce_params_write(const lce_params *p, char *buf, size_t len)
+{
+    size_t o = 0;
+    char v[64];
+    for (int k = 0; k < NKEYS; k++) {
+        lce_params_format(p, k, v, sizeof v);
+        int n = snprintf(buf + o, o < len ? len - o : 0, "%s = %s\n", KEYS[k].name, v);
+        if (n < 0) return -1;
+        o += (size_t)n;
+    }
+    return o < len ? (int)o : -1;
+}
