@@ -1,0 +1,497 @@
+/* split.c -- staggered coupling of light/photochemistry, heat and rod; the time loop.
+ *
+ * Cross-sections: the midpoint of each element (the rod takes element averages of the
+ * spontaneous strains, eqs. 10-11) plus one probe section at probe_S for the history.
+ * Step [t, t+dt], iteration k:
+ *   theta1 (guess: extrapolated)  -> light: Jsurf at t and t+dt (eqs. 14-15)
+ *   photochemistry (eqs. 2, 4, 5) -> n_c(t+dt), H averaged over the step
+ *   heat (eqs. 3, 12, 13)         -> T(t+dt)
+ *   strain moments (eqs. 1, 10, 11) -> rod (eqs. 6-9) -> theta(t+dt), kappa, lambda
+ * until max|d kappa| / max(max|kappa|, 1/L) and max|d lambda| fall below split_tol, or
+ * the angle fed to the light equals the angle the rod returns to split_tol.
+ * Error estimate (adapt = on): the trapezoid-type local error h^3/12 y''' of the strain
+ * moments, y''' from the third divided difference over the last accepted steps; in
+ * dynamics also Newmark's (beta - 1/6) h^2 |a_{n+1} - a_n| (Zienkiewicz-Xie).
+ */
+#include "split.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "light.h"
+#include "mesh.h"
+#include "output.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void lce_split_free(lce_split *s)
+{
+    if (!s) return;
+    lce_photo_free(s->ph);
+    lce_heat_free(s->ht);
+    lce_rod_free(s->rod);
+    free(s->S); free(s->S_cs);
+    free(s->theta0); free(s->theta1); free(s->Js0); free(s->Js1);
+    free(s->face0); free(s->face1);
+    free(s->eps_cs); free(s->kap_cs); free(s->lam_it); free(s->kap_it);
+    free(s->y_new); free(s->y_hist); free(s->a_old);
+    free(s);
+}
+
+/* theta at the cross-sections from the rod's nodal angles (linear in each element). */
+static void theta_sections(const lce_split *s, double *th)
+{
+    const double *tn = s->rod->theta;
+    for (int e = 0; e < s->n_s; e++) th[e] = 0.5 * (tn[e] + tn[e + 1]);
+    int e = s->probe_e;
+    th[s->n_s] = (1.0 - s->probe_xi) * tn[e] + s->probe_xi * tn[e + 1];
+}
+
+lce_split *lce_split_alloc(const lce_params *p)
+{
+    lce_split *s = calloc(1, sizeof *s);
+    if (!s) return NULL;
+    s->p = p;
+    int n = s->n_s = p->n_s;
+    s->n_z = p->n_z;
+    s->n_all = n + 1;
+    s->use_heat = p->effects != LCE_FX_CHEMICAL;
+    s->ny = 2 * n;
+    size_t na = (size_t)s->n_all;
+    s->S = calloc((size_t)n + 1, sizeof(double));
+    s->S_cs = calloc(na, sizeof(double));
+    s->theta0 = calloc(na, sizeof(double));
+    s->theta1 = calloc(na, sizeof(double));
+    s->Js0 = calloc(na, sizeof(double));
+    s->Js1 = calloc(na, sizeof(double));
+    s->face0 = calloc(na, 1);
+    s->face1 = calloc(na, 1);
+    s->eps_cs = calloc(na, sizeof(double));
+    s->kap_cs = calloc(na, sizeof(double));
+    s->lam_it = calloc((size_t)n, sizeof(double));
+    s->kap_it = calloc((size_t)n, sizeof(double));
+    s->y_new = calloc((size_t)s->ny, sizeof(double));
+    s->y_hist = calloc(3 * (size_t)s->ny, sizeof(double));
+    s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
+    if (!s->S || !s->S_cs || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
+        !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
+        !s->y_hist || !s->a_old)
+        goto fail;
+    if (lce_mesh_build(p, s->S) != LCE_OK) goto fail;
+    for (int e = 0; e < n; e++) s->S_cs[e] = 0.5 * (s->S[e] + s->S[e + 1]);
+    double sp = p->probe_S * p->L;
+    int pe = 0;
+    while (pe < n - 1 && s->S[pe + 1] < sp) pe++;
+    s->probe_e = pe;
+    s->probe_xi = (sp - s->S[pe]) / (s->S[pe + 1] - s->S[pe]);
+    if (s->probe_xi < 0) s->probe_xi = 0;
+    if (s->probe_xi > 1) s->probe_xi = 1;
+    s->S_cs[n] = sp;
+    s->ph = lce_photo_alloc(p, s->n_all);
+    s->rod = lce_rod_alloc(p, s->S, n);
+    if (!s->ph || !s->rod) goto fail;
+    if (s->use_heat && !(s->ht = lce_heat_alloc(p, s->n_all))) goto fail;
+    theta_sections(s, s->theta0);
+    for (int e = 0; e < n; e++) {
+        s->lam_it[e] = s->rod->stretch[e];
+        s->kap_it[e] = s->rod->kappa[e];
+    }
+    s->st.dt_min_used = INFINITY;
+    return s;
+fail:
+    lce_split_free(s);
+    return NULL;
+}
+
+static int all_finite(const double *a, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(a[i])) return 0;
+    return 1;
+}
+
+static int fail_at(lce_split *s, const char *stage, double dt, double res, int rc)
+{
+    s->fail_stage = stage;
+    s->fail_t = s->t + dt;
+    s->fail_res = res;
+    lce_rod_reject(s->rod);
+    return rc;
+}
+
+int lce_split_step(lce_split *s, double dt, int restart)
+{
+    const lce_params *p = s->p;
+    const int n = s->n_s, na = s->n_all, nz = s->n_z;
+    const double jbar = lce_light_jbar(p, s->t + 0.5 * dt);
+    double t0;
+    lce_light_surface(p, jbar, na, s->S_cs, s->theta0, s->Js0, s->face0);
+    /* first guess of theta(t+dt): the rod's angular velocity, or the previous step's trend */
+    theta_sections(s, s->theta1);
+    if (p->inertia) {
+        const double *om = s->rod->omega;
+        for (int e = 0; e < n; e++) s->theta1[e] += 0.5 * dt * (om[e] + om[e + 1]);
+        s->theta1[n] += dt * ((1.0 - s->probe_xi) * om[s->probe_e] + s->probe_xi * om[s->probe_e + 1]);
+    }
+    double kscale = 1.0 / p->L;
+    int it;
+    int converged = 0;
+    double change = INFINITY;
+    for (it = 1; it <= p->split_max; it++) {
+        lce_light_surface(p, jbar, na, s->S_cs, s->theta1, s->Js1, s->face1);
+        t0 = now();
+        int rc = lce_photo_step(s->ph, dt, s->Js0, s->face0, s->Js1, s->face1);
+        s->st.t_photo += now() - t0;
+        if (rc != LCE_OK) return fail_at(s, "photochemistry", dt, NAN, rc);
+        const double *T = NULL;
+        if (s->ht) {
+            t0 = now();
+            rc = lce_heat_step(s->ht, dt, s->ph->H, restart);
+            s->st.t_heat += now() - t0;
+            if (rc != LCE_OK) return fail_at(s, "heat", dt, NAN, rc);
+            T = s->ht->T;
+        }
+        lce_photo_strain(p, na, nz, s->ph->nc, T, s->eps_cs, s->kap_cs);
+        if (!all_finite(s->eps_cs, na) || !all_finite(s->kap_cs, na))
+            return fail_at(s, "strain moments", dt, NAN, LCE_ENAN);
+        t0 = now();
+        rc = lce_rod_step(s->rod, dt, s->eps_cs, s->kap_cs);
+        s->st.t_rod += now() - t0;
+        s->st.newton_iters += s->rod->newton_iters;
+        if (rc != LCE_OK) return fail_at(s, "rod", dt, s->rod->residual, rc);
+        /* convergence of the staggered iteration */
+        double kmax = kscale, dk = 0.0, dl = 0.0, dth = 0.0;
+        for (int e = 0; e < n; e++) {
+            double k = s->rod->kappa[e], l = s->rod->stretch[e];
+            if (fabs(k) > kmax) kmax = fabs(k);
+            if (fabs(k - s->kap_it[e]) > dk) dk = fabs(k - s->kap_it[e]);
+            if (fabs(l - s->lam_it[e]) > dl) dl = fabs(l - s->lam_it[e]);
+            s->kap_it[e] = k;
+            s->lam_it[e] = l;
+        }
+        double thmax = 1.0;
+        double *th_new = s->Js1; /* reuse as scratch: recomputed at the next iteration */
+        theta_sections(s, th_new);
+        for (int i = 0; i < na; i++) {
+            if (fabs(th_new[i] - s->theta1[i]) > dth) dth = fabs(th_new[i] - s->theta1[i]);
+            if (fabs(th_new[i]) > thmax) thmax = fabs(th_new[i]);
+        }
+        memcpy(s->theta1, th_new, (size_t)na * sizeof(double));
+        change = fmax(dk / kmax, dl);
+        if ((it > 1 && change <= p->split_tol) || dth <= p->split_tol * thmax) {
+            converged = 1;
+            break;
+        }
+    }
+    s->last_split_iters = converged ? it : p->split_max;
+    s->st.split_iters += s->last_split_iters;
+    if (!converged) return fail_at(s, "split iteration", dt, change, LCE_ESPLIT);
+    if (s->last_split_iters > s->st.split_iters_max) s->st.split_iters_max = s->last_split_iters;
+    return LCE_OK;
+}
+
+void lce_split_accept(lce_split *s, double dt)
+{
+    lce_photo_accept(s->ph);
+    if (s->ht) lce_heat_accept(s->ht);
+    for (int i = 0; i <= s->n_s; i++) {
+        s->a_old[2 * i] = s->rod->ax[i];
+        s->a_old[2 * i + 1] = s->rod->ay[i];
+    }
+    lce_rod_accept(s->rod);
+    theta_sections(s, s->theta0);
+    s->t += dt;
+    s->dt_prev = dt;
+    s->st.steps++;
+    if (dt < s->st.dt_min_used) s->st.dt_min_used = dt;
+    if (dt > s->st.dt_max_used) s->st.dt_max_used = dt;
+}
+
+/* Error estimator vector: element strain moments as strains (kappa_s h/2). */
+static void est_vector(const lce_split *s, double *y)
+{
+    for (int e = 0; e < s->n_s; e++) {
+        y[2 * e] = s->eps_cs[e];
+        y[2 * e + 1] = s->kap_cs[e] * 0.5 * s->p->h;
+    }
+}
+
+/* Weighted max-norm of the local error estimate of the step just computed (<= 1: accept),
+ * or -1 when there is not yet enough history. */
+static double est_error(lce_split *s, double dt)
+{
+    const lce_params *p = s->p;
+    double err = -1.0;
+    if (p->inertia && s->st.steps > 0) {
+        /* Newmark average acceleration: e ~ (1/4 - 1/6) dt^2 |a_{n+1} - a_n| */
+        err = 0.0;
+        double c = dt * dt / 12.0;
+        for (int i = 0; i <= s->n_s; i++) {
+            double ex = c * fabs(s->rod->ax[i] - s->a_old[2 * i]);
+            double ey = c * fabs(s->rod->ay[i] - s->a_old[2 * i + 1]);
+            double sc = p->atol * p->L + p->rtol * p->L;
+            double r = fmax(ex, ey) / sc;
+            if (r > err) err = r;
+        }
+    }
+    if (s->n_hist < 3) return err;
+    est_vector(s, s->y_new);
+    double t3 = s->t + dt, t2 = s->t_hist[0], t1 = s->t_hist[1], tz = s->t_hist[2];
+    const double *y2 = s->y_hist, *y1 = s->y_hist + s->ny, *y0 = s->y_hist + 2 * s->ny;
+    double e2 = 0.0;
+    for (int k = 0; k < s->ny; k++) {
+        /* third divided difference on (tz, t1, t2, t3) */
+        double d01 = (y1[k] - y0[k]) / (t1 - tz), d12 = (y2[k] - y1[k]) / (t2 - t1);
+        double d23 = (s->y_new[k] - y2[k]) / (t3 - t2);
+        double dd2a = (d12 - d01) / (t2 - tz), dd2b = (d23 - d12) / (t3 - t1);
+        double dd3 = (dd2b - dd2a) / (t3 - tz);
+        double lte = 0.5 * dt * dt * dt * fabs(dd3); /* h^3/12 * 6 DD3 */
+        double sc = p->atol + p->rtol * fabs(s->y_new[k]);
+        if (lte / sc > e2) e2 = lte / sc;
+    }
+    return fmax(err, e2);
+}
+
+static void push_history(lce_split *s)
+{
+    int ny = s->ny;
+    memmove(s->y_hist + ny, s->y_hist, 2 * (size_t)ny * sizeof(double));
+    est_vector(s, s->y_hist);
+    s->t_hist[2] = s->t_hist[1];
+    s->t_hist[1] = s->t_hist[0];
+    s->t_hist[0] = s->t;
+    if (s->n_hist < 3) s->n_hist++;
+}
+
+/* ---- output rows ---------------------------------------------------------------- */
+
+static const char *const HIST_COLS[] = {
+    "t", "tip_x", "tip_y", "stress", "nc_avg", "T_max", "E_kin", "E_el", "E_tot",
+    "tip_theta", "nc_probe", "T_probe", "deps_probe", "kappa_s_probe", "dt", "split_iters"};
+#define NHIST ((int)(sizeof HIST_COLS / sizeof HIST_COLS[0]))
+static const char *const SHAPE_COLS[] = {"t", "S", "x", "y", "theta"};
+static const char *const PROF_COLS[] = {"t", "z", "nc", "T"};
+
+static void history_row(const lce_split *s, lce_table *tb, double dt)
+{
+    const lce_params *p = s->p;
+    const lce_rod *r = s->rod;
+    const int n = s->n_s, nz = s->n_z;
+    const double *nc = s->ph->nc0;
+    const double *T = s->ht ? s->ht->T0 : NULL;
+    double ncv = 0.0, tmax = T ? -INFINITY : NAN;
+    for (int e = 0; e < n; e++) {
+        double m = 0.0;
+        for (int j = 0; j < nz; j++) m += nc[e * nz + j];
+        ncv += m / nz * (s->S[e + 1] - s->S[e]);
+    }
+    if (T)
+        for (int i = 0; i < n * nz; i++) tmax = fmax(tmax, T[i]);
+    const double *ncp = nc + (size_t)n * nz;
+    double ncm = 0.0, tm = NAN;
+    for (int j = 0; j < nz; j++) ncm += ncp[j];
+    ncm /= nz;
+    if (T) {
+        tm = 0.0;
+        for (int j = 0; j < nz; j++) tm += T[(size_t)n * nz + j];
+        tm /= nz;
+    }
+    /* eps_p top layer minus bottom layer at the probe (Fig. 5d) */
+    double dep = 0.0;
+    if (p->effects != LCE_FX_THERMAL) dep += -p->C_ch * (ncp[nz - 1] - ncp[0]);
+    if (T && p->effects != LCE_FX_CHEMICAL)
+        dep += -p->C_th * (T[(size_t)n * nz + nz - 1] - T[(size_t)n * nz]);
+    double v[NHIST] = {s->t, r->x[n], r->y[n], r->fx[0] / lce_area(p), ncv / p->L, tmax,
+                       r->E_kin, r->E_el, r->E_kin + r->E_el + r->E_grav, r->theta[n],
+                       ncm, tm, dep, s->kap_cs[n], dt, (double)s->last_split_iters};
+    lce_table_row(tb, v);
+}
+
+static void shape_rows(const lce_split *s, lce_table *sh, lce_table *pr)
+{
+    const lce_rod *r = s->rod;
+    for (int i = 0; i <= s->n_s; i++) {
+        double v[5] = {s->t, s->S[i], r->x[i], r->y[i], r->theta[i]};
+        lce_table_row(sh, v);
+    }
+    const int nz = s->n_z;
+    const double *ncp = s->ph->nc0 + (size_t)s->n_s * nz;
+    const double *Tp = s->ht ? s->ht->T0 + (size_t)s->n_s * nz : NULL;
+    double dz = s->p->h / nz;
+    for (int j = 0; j < nz; j++) {
+        double v[4] = {s->t, -0.5 * s->p->h + (j + 0.5) * dz, ncp[j], Tp ? Tp[j] : NAN};
+        lce_table_row(pr, v);
+    }
+}
+
+/* ---- the time loop ---------------------------------------------------------------- */
+
+/* The first k*every beyond t + eps (events closer than eps count as reached). */
+static double next_multiple(double t, double every, long *k, double eps)
+{
+    while ((double)(*k) * every <= t + eps) (*k)++;
+    return (double)(*k) * every;
+}
+
+int lce_split_run(lce_split *s, const char *dir, volatile sig_atomic_t *stop,
+                  lce_progress_fn progress, void *ctx)
+{
+    const lce_params *p = s->p;
+    lce_table hist, shp, prof;
+    int want_shapes = p->dt_shape > 0;
+    int rc = lce_table_open(&hist, dir, "history", NHIST, HIST_COLS);
+    if (rc == LCE_OK && want_shapes) {
+        rc = lce_table_open(&shp, dir, "shapes", 5, SHAPE_COLS);
+        if (rc == LCE_OK) rc = lce_table_open(&prof, dir, "profiles", 4, PROF_COLS);
+    }
+    if (rc != LCE_OK) {
+        lce_table_close(&hist, 0);
+        if (want_shapes) { lce_table_close(&shp, 0); lce_table_close(&prof, 0); }
+        s->fail_stage = "output";
+        return LCE_EIO;
+    }
+    history_row(s, &hist, 0.0);
+    if (want_shapes) shape_rows(s, &shp, &prof);
+
+    const double dt_max = p->dt;
+    /* after a restart (t = 0, light switch) the solution has a kink: start small */
+    const double dt_restart = p->adapt ? fmax(p->dt_min, 1e-2 * dt_max) : dt_max;
+    double dt_try = dt_restart;
+    long k_out = 0, k_shape = 0;
+    const double eps_t = 1e-9 * fmin(p->dt_out, dt_max);
+    double t_out = next_multiple(0.0, p->dt_out, &k_out, eps_t);
+    double t_shape = want_shapes ? next_multiple(0.0, p->dt_shape, &k_shape, eps_t) : INFINITY;
+    double t_sw = lce_light_next_switch(p, eps_t);
+    int restart = 1;
+    double wall0 = now(), last_prog = wall0, out_time = 0.0;
+    rc = LCE_OK;
+    while (s->t < p->t_end - eps_t) {
+        if (stop && *stop) { rc = LCE_EINTR; s->fail_stage = "interrupted"; s->fail_t = s->t; break; }
+        double t_ev = fmin(fmin(t_out, t_shape), fmin(t_sw, p->t_end));
+        double h = fmin(dt_try, dt_max), rem = t_ev - s->t;
+        int land = 0;
+        if (rem <= h * (1.0 + 1e-9)) { h = rem; land = 1; }
+        else if (rem < 2.0 * h) h = 0.5 * rem;
+        rc = lce_split_step(s, h, restart);
+        if (rc == LCE_OK && p->adapt) {
+            double err = est_error(s, h);
+            if (err > 1.0) {
+                s->st.rejected_steps++;
+                s->st.rejected_error++;
+                lce_rod_reject(s->rod);
+                dt_try = h * fmax(0.2, 0.9 * pow(err, -1.0 / 3.0));
+                if (dt_try < p->dt_min) {
+                    rc = LCE_EDTMIN; s->fail_stage = "error control"; s->fail_t = s->t + h;
+                    s->fail_res = err;
+                    break;
+                }
+                continue;
+            }
+            dt_try = err < 0 ? 2.0 * h : h * fmin(2.0, fmax(0.2, 0.9 * pow(fmax(err, 1e-12), -1.0 / 3.0)));
+            if (land && dt_try < h) dt_try = h; /* a landing step is short by choice */
+        }
+        if (rc != LCE_OK) {
+            s->st.rejected_steps++;
+            s->st.rejected_solver++;
+            dt_try = 0.5 * h;
+            if (dt_try < p->dt_min) break; /* keep the stage's own code and message */
+            rc = LCE_OK;
+            continue;
+        }
+        lce_split_accept(s, h);
+        if (land) s->t = t_ev;
+        restart = 0;
+        if (p->adapt) push_history(s);
+        double to = now();
+        int at_switch = s->t >= t_sw - eps_t;
+        if (at_switch) { /* the light jumps: restart the history and the step size */
+            restart = 1;
+            s->n_hist = 0;
+            dt_try = fmin(dt_try, dt_restart);
+            t_sw = lce_light_next_switch(p, fmax(s->t, t_sw) + eps_t);
+        }
+        int at_out = s->t >= t_out - eps_t;
+        if (at_out || at_switch || s->t >= p->t_end) history_row(s, &hist, h);
+        if (at_out) t_out = next_multiple(s->t, p->dt_out, &k_out, eps_t);
+        if (s->t >= t_shape - eps_t) {
+            shape_rows(s, &shp, &prof);
+            t_shape = next_multiple(s->t, p->dt_shape, &k_shape, eps_t);
+        }
+        double t1 = now();
+        out_time += t1 - to;
+        if (progress && t1 - last_prog > 0.25) {
+            progress(ctx, s->t, p->t_end, s->st.steps, t1 - wall0);
+            last_prog = t1;
+        }
+    }
+    s->st.t_out = out_time;
+    s->st.wall_s = now() - wall0 - out_time;
+    s->st.heat_factor = s->ht ? s->ht->n_factor : 0;
+    int complete = rc == LCE_OK;
+    int r1 = lce_table_close(&hist, complete);
+    int r2 = want_shapes ? lce_table_close(&shp, complete) : LCE_OK;
+    int r3 = want_shapes ? lce_table_close(&prof, complete) : LCE_OK;
+    if (rc == LCE_OK && (r1 || r2 || r3)) { rc = LCE_EIO; s->fail_stage = "output"; }
+    return rc;
+}
+
+static void put(char *buf, size_t len, size_t *o, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf + *o, *o < len ? len - *o : 0, fmt, ap);
+    va_end(ap);
+    if (n > 0) *o += (size_t)n;
+}
+
+int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
+{
+    const lce_params *p = s->p;
+    size_t o = 0;
+    char v[64];
+    for (int k = 0; k < lce_params_nkeys(); k++) {
+        lce_params_format(p, k, v, sizeof v);
+        put(buf, len, &o, "%s\t%s\n", lce_params_key(k), v);
+    }
+    put(buf, len, &o, "status\t%s\n", status == LCE_OK ? "complete" : lce_strerror(status));
+    put(buf, len, &o, "model_rod\t%s\n", p->inertia ? "newmark-average-acceleration" : "quasi-static");
+    put(buf, len, &o, "model_heat\t%s\n", !s->ht ? "off (effects = chemical)" : s->ht->lumped ? "lumped" : "crank-nicolson");
+    put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
+    put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"
+                               : p->effects == LCE_FX_CHEMICAL ? "chemical" : "thermal");
+    put(buf, len, &o, "cross_sections\t%d\n", s->n_all);
+    put(buf, len, &o, "probe_element\t%d\n", s->probe_e);
+    put(buf, len, &o, "h_first_element\t%.17g\n", s->S[1] - s->S[0]);
+    put(buf, len, &o, "h_last_element\t%.17g\n", s->S[s->n_s] - s->S[s->n_s - 1]);
+    put(buf, len, &o, "t_reached\t%.17g\n", s->t);
+    put(buf, len, &o, "wall_s\t%.9g\n", s->st.wall_s);
+    put(buf, len, &o, "wall_photo_s\t%.9g\n", s->st.t_photo);
+    put(buf, len, &o, "wall_heat_s\t%.9g\n", s->st.t_heat);
+    put(buf, len, &o, "wall_rod_s\t%.9g\n", s->st.t_rod);
+    put(buf, len, &o, "wall_output_s\t%.9g\n", s->st.t_out);
+    put(buf, len, &o, "steps\t%ld\n", s->st.steps);
+    put(buf, len, &o, "rejected_steps\t%ld\n", s->st.rejected_steps);
+    put(buf, len, &o, "rejected_by_error\t%ld\n", s->st.rejected_error);
+    put(buf, len, &o, "rejected_by_solver\t%ld\n", s->st.rejected_solver);
+    put(buf, len, &o, "split_iters\t%ld\n", s->st.split_iters);
+    put(buf, len, &o, "split_iters_max\t%d\n", s->st.split_iters_max);
+    put(buf, len, &o, "newton_iters\t%ld\n", s->st.newton_iters);
+    put(buf, len, &o, "heat_factorizations\t%ld\n", s->ht ? s->ht->n_factor : 0L);
+    put(buf, len, &o, "dt_min_used\t%.17g\n", s->st.steps ? s->st.dt_min_used : 0.0);
+    put(buf, len, &o, "dt_max_used\t%.17g\n", s->st.dt_max_used);
+    if (status != LCE_OK && s->fail_stage) {
+        put(buf, len, &o, "fail_stage\t%s\n", s->fail_stage);
+        put(buf, len, &o, "fail_t\t%.17g\n", s->fail_t);
+        put(buf, len, &o, "fail_residual\t%.17g\n", s->fail_res);
+    }
+    return o < len ? (int)o : -1;
+}
