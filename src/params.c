@@ -155,7 +155,9 @@ static int set_value(lce_params *p, int k, const char *v, size_t vlen, const whe
         }
         return fail(w, key->name, nlen, "unknown word '%s' (one of: %s)", q, list);
     }
-    if (vlen >= sizeof buf) return fail(w, key->name, nlen, "not a number: '%s'", q);
+    if (vlen >= sizeof buf)
+        return fail(w, key->name, nlen, "value too long (%zu bytes, at most %zu): '%s'", vlen,
+                    sizeof buf - 1, q);
     memcpy(buf, v, vlen);
     buf[vlen] = '\0';
     char *end = NULL;
@@ -163,7 +165,13 @@ static int set_value(lce_params *p, int k, const char *v, size_t vlen, const whe
     if (key->kind == K_INT) {
         long x = strtol(buf, &end, 10);
         if (end == buf) return fail(w, key->name, nlen, "not an integer: '%s'", q);
-        if (*end) return fail(w, key->name, nlen, "trailing garbage after the integer: '%s'", q);
+        if (*end) {
+            /* "40.0" or "4e1": a number, but this key counts something. */
+            char *dend = NULL;
+            (void)strtod(buf, &dend);
+            if (!*dend) return fail(w, key->name, nlen, "must be a whole number written without '.' or exponent: '%s'", q);
+            return fail(w, key->name, nlen, "trailing garbage after the integer: '%s'", q);
+        }
         if (errno == ERANGE || x < (long)key->lo || x > (long)key->hi) {
             range_text(key, rng, sizeof rng);
             return fail(w, key->name, nlen, "%s out of range: %s", q, rng);
@@ -171,11 +179,15 @@ static int set_value(lce_params *p, int k, const char *v, size_t vlen, const whe
         *iptr(p, k) = (int)x;
         return LCE_OK;
     }
+    /* Decimal only: strtod would also take hexadecimal floats ("0x1p-3"). */
+    if (strpbrk(buf, "xX")) return fail(w, key->name, nlen, "not a decimal number: '%s'", q);
     double x = strtod(buf, &end);
+    int range_err = errno == ERANGE;
     if (end == buf) return fail(w, key->name, nlen, "not a number: '%s'", q);
     if (*end) return fail(w, key->name, nlen, "trailing garbage after the number: '%s'", q);
+    /* Overflow (1e400) and underflow to zero or a subnormal (1e-400) are refused, not rounded. */
+    if (range_err) return fail(w, key->name, nlen, "'%s' cannot be represented as a double", q);
     if (!isfinite(x)) return fail(w, key->name, nlen, "not a finite number: '%s'", q);
-    if (errno == ERANGE) return fail(w, key->name, nlen, "'%s' cannot be represented as a double", q);
     if (!range_ok(key, x)) {
         range_text(key, rng, sizeof rng);
         return fail(w, key->name, nlen, "%s out of range: %s", q, rng);
@@ -225,16 +237,21 @@ static int parse_assignment(lce_params *p, const char *s, size_t len, const wher
     return LCE_OK;
 }
 
-static void set_name(lce_params *p, const char *path)
+/* Record the file and scene name; refuse (rather than truncate) names that do not fit. */
+static int set_name(lce_params *p, const char *path, char *err, size_t errlen)
 {
     const char *base = strrchr(path, '/');
     base = base ? base + 1 : path;
     size_t n = strlen(base);
     if (n > 6 && strcmp(base + n - 6, ".scene") == 0) n -= 6;
-    if (n >= sizeof p->name) n = sizeof p->name - 1;
+    if (strlen(path) >= sizeof p->file || n >= sizeof p->name) {
+        if (err && errlen) snprintf(err, errlen, "%s: cannot open: path longer than %zu bytes or scene name longer than %zu", path, sizeof p->file - 1, sizeof p->name - 1);
+        return LCE_EPARSE;
+    }
     memcpy(p->name, base, n);
     p->name[n] = '\0';
     snprintf(p->file, sizeof p->file, "%s", path);
+    return LCE_OK;
 }
 
 int lce_params_read_buffer(lce_params *p, const char *name, const char *buf, size_t len,
@@ -244,7 +261,7 @@ int lce_params_read_buffer(lce_params *p, const char *name, const char *buf, siz
     int seen[LCE_PARAMS_MAXKEYS] = {0};
     size_t pos = 0;
     int nset = 0;
-    set_name(p, name);
+    if (set_name(p, name, err, errlen) != LCE_OK) return LCE_EPARSE;
     if (len >= 3 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0) pos = 3;
     while (pos < len) {
         w.line++;
@@ -353,7 +370,8 @@ int lce_params_validate(const lce_params *p, char *err, size_t errlen)
         return cross_fail(p, later(p, kf, kt), err, errlen,
                           "lit_from (%.6g) must be less than lit_to (%.6g)", p->lit_from, p->lit_to);
     if (p->pulse_off > 0 && !(p->pulse_on > 0))
-        return cross_fail(p, kidx("pulse_on"), err, errlen, "must be > 0 when pulse_off > 0");
+        return cross_fail(p, later(p, kidx("pulse_on"), kidx("pulse_off")), err, errlen,
+                          "pulse_on must be > 0 when pulse_off > 0");
     if (p->pulse_off > 0 && (p->pulse_on + p->pulse_off) * 1e7 < p->t_end)
         return cross_fail(p, kidx("pulse_off"), err, errlen, "more than 1e7 light switches before t_end");
     if (!(p->h < p->L))
@@ -394,7 +412,9 @@ int lce_params_write(const lce_params *p, char *buf, size_t len)
     char v[64];
     for (int k = 0; k < NKEYS; k++) {
         lce_params_format(p, k, v, sizeof v);
-        int n = snprintf(buf + o, o < len ? len - o : 0, "%s = %s\n", KEYS[k].name, v);
+        /* Once full, only count (no pointer past the end of buf). */
+        int n = o < len ? snprintf(buf + o, len - o, "%s = %s\n", KEYS[k].name, v)
+                        : snprintf(NULL, 0, "%s = %s\n", KEYS[k].name, v);
         if (n < 0) return -1;
         o += (size_t)n;
     }
