@@ -1,0 +1,347 @@
+/* test_split.c -- the coupled scenes at coarse resolution (issue 5 checks): physics they
+ * must show, the order of the coupled scheme in time, converged defaults, failure
+ * handling, and that the time loop does not allocate. */
+#include <check.h>
+#include <malloc.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "light.h"
+#include "split.h"
+
+static void load(lce_params *p, const char *scene)
+{
+    char err[512], path[256];
+    snprintf(path, sizeof path, "data/%s.scene", scene);
+    lce_params_defaults(p);
+    ck_assert_msg(lce_params_read_file(p, path, err, sizeof err) == LCE_OK, "%s", err);
+}
+
+static void set(lce_params *p, const char *kv)
+{
+    char err[512];
+    ck_assert_msg(lce_params_set(p, kv, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_msg(lce_params_validate(p, err, sizeof err) == LCE_OK, "%s", err);
+}
+
+/* Run with fixed or adaptive steps to t_end in-process (no files), calling `probe`
+ * after every accepted step. */
+typedef void (*probe_fn)(const lce_split *s, void *ctx);
+
+static int run_to(lce_split *s, double t_end, probe_fn probe, void *ctx)
+{
+    const lce_params *p = s->p;
+    double dt = p->dt;
+    int restart = 1;
+    double t_sw = lce_light_next_switch(p, 0.0);
+    while (s->t < t_end - 1e-12) {
+        double h = fmin(dt, fmin(t_end, t_sw) - s->t);
+        int rc = lce_split_step(s, h, restart);
+        if (rc != LCE_OK) return rc;
+        lce_split_accept(s, h);
+        restart = 0;
+        if (s->t >= t_sw - 1e-12) {
+            restart = 1;
+            t_sw = lce_light_next_switch(p, t_sw + 1e-12);
+        }
+        if (probe) probe(s, ctx);
+    }
+    return LCE_OK;
+}
+
+static char tmpdir[256];
+
+static void mk_tmp(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/lce_split_XXXXXX");
+    ck_assert_ptr_nonnull(mkdtemp(tmpdir));
+}
+
+static void rm_tmp(void)
+{
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    ck_assert_int_eq(system(cmd), 0);
+}
+
+static int exists(const char *dir, const char *name)
+{
+    char path[512];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return stat(path, &st) == 0;
+}
+
+/* ---- photostress: saturation stress ------------------------------------------------ */
+
+START_TEST(photostress_saturates_at_predicted_stress)
+{
+    /* Once n_c = 1 through the lit part and T = T_env the beam is straight again and
+     * N is uniform: sum_e dS_e eps_e = 0 with eps_e = eps_bar_e + N/(EA) gives
+     * N = -EA <eps_bar>_S = EA C_ch (lit_to - lit_from): stress = E C_ch (lit_to - lit_from). */
+    lce_params p;
+    load(&p, "photostress");
+    set(&p, "n_s=20");
+    set(&p, "n_z=8");
+    set(&p, "t_end=150");
+    /* drive it to full saturation quickly: steady light, then dark to cool down */
+    lce_split *s = lce_split_alloc(&p);
+    ck_assert_ptr_nonnull(s);
+    mk_tmp();
+    ck_assert_int_eq(lce_split_run(s, tmpdir, NULL, NULL, NULL), LCE_OK);
+    double sigma = s->rod->fx[0] / lce_area(&p);
+    double predicted = p.E * p.C_ch * (p.lit_to - p.lit_from);
+    /* the exact photobleaching solution says how far from n_c = 1 the lit part still is
+     * at t_end: mean(1 - n_c) = ln((e^s + e^x - 1)/e^s)/x, x = h/d, s = Gamma J t_on */
+    double t_on = 0.0;
+    for (double t = 0; t < p.t_end; t += p.pulse_on + p.pulse_off) t_on += fmin(p.pulse_on, p.t_end - t);
+    double sx = p.Gamma * p.J * t_on, x = p.h / p.d;
+    double unbleached = log((exp(sx) + exp(x) - 1) / exp(sx)) / x;
+    ck_assert_double_le(unbleached, 1e-3);
+    ck_assert_msg(fabs(sigma - predicted) <= 1e-3 * predicted, "stress %.6g vs predicted %.6g", sigma,
+                  predicted);
+    /* every clamp reads the same force: the rod is in equilibrium */
+    ck_assert_double_eq_tol(s->rod->fx[p.n_s - 1], s->rod->fx[0], 1e-9 * fabs(s->rod->fx[0]));
+    ck_assert(exists(tmpdir, "history.tsv") && !exists(tmpdir, "history.partial.tsv"));
+    rm_tmp();
+    lce_split_free(s);
+}
+END_TEST
+
+/* ---- bend --------------------------------------------------------------------------- */
+
+typedef struct { double max_rot, max_tipy, t_max; } bend_stats;
+
+static void bend_probe(const lce_split *s, void *ctx)
+{
+    bend_stats *b = ctx;
+    double rot = fabs(s->rod->theta[s->n_s]);
+    if (rot > b->max_rot) b->max_rot = rot;
+    if (s->rod->y[s->n_s] > b->max_tipy) { b->max_tipy = s->rod->y[s->n_s]; b->t_max = s->t; }
+}
+
+static bend_stats run_bend(const char *effects, double t_end, lce_split **keep)
+{
+    lce_params *p = malloc(sizeof *p);
+    load(p, "bend");
+    set(p, "n_s=16");
+    set(p, "n_z=8");
+    set(p, "dt=0.1");
+    set(p, "adapt=off");
+    char kv[64];
+    snprintf(kv, sizeof kv, "effects=%s", effects);
+    set(p, kv);
+    lce_split *s = lce_split_alloc(p);
+    ck_assert_ptr_nonnull(s);
+    bend_stats b = {0, -INFINITY, 0};
+    ck_assert_int_eq(run_to(s, t_end, bend_probe, &b), LCE_OK);
+    if (keep) *keep = s;
+    else { lce_split_free(s); free(p); }
+    return b;
+}
+
+START_TEST(bend_thermal_is_negligible_chemical_bends_and_returns)
+{
+    lce_split *sc = NULL;
+    bend_stats chem = run_bend("chemical", 30.0, &sc);
+    bend_stats therm = run_bend("thermal", 30.0, NULL);
+    /* toward the light (up, +y), strongly, then back: n_c becomes uniform in z */
+    ck_assert_double_gt(chem.max_tipy, 0.2 * sc->p->L);
+    ck_assert_double_lt(chem.t_max, 15.0);
+    double tip_end = fabs(sc->rod->theta[sc->n_s]);
+    ck_assert_msg(tip_end < 0.1 * chem.max_rot, "tip angle at 30 s %.3g vs max %.3g", tip_end, chem.max_rot);
+    /* T is uniform through the thin beam: thermal bending < 1% of chemical */
+    ck_assert_msg(therm.max_rot < 0.01 * chem.max_rot, "thermal %.3g vs chemical %.3g", therm.max_rot,
+                  chem.max_rot);
+    const lce_params *p = sc->p;
+    lce_split_free(sc);
+    free((void *)p);
+}
+END_TEST
+
+/* ---- coupled order in time ----------------------------------------------------------- */
+
+static void tip_at(const char *scene, double dt, double t_end, const char *extra, double *xy)
+{
+    lce_params p;
+    load(&p, scene);
+    set(&p, "n_s=12");
+    set(&p, "n_z=6");
+    set(&p, "adapt=off");
+    set(&p, "split_tol=1e-12");
+    char kv[64];
+    snprintf(kv, sizeof kv, "dt=%.17g", dt);
+    set(&p, kv);
+    if (extra) set(&p, extra);
+    lce_split *s = lce_split_alloc(&p);
+    ck_assert_ptr_nonnull(s);
+    ck_assert_int_eq(run_to(s, t_end, NULL, NULL), LCE_OK);
+    xy[0] = s->rod->x[s->n_s];
+    xy[1] = s->rod->y[s->n_s];
+    lce_split_free(s);
+}
+
+START_TEST(coupled_scheme_is_second_order_in_time)
+{
+    /* bend with both effects over 3 s: tip position for dt, dt/2, dt/4, dt/8 */
+    double xy[4][2], e[3];
+    double dt0 = 0.2;
+    for (int k = 0; k < 4; k++) tip_at("bend", dt0 / (1 << k), 3.0, NULL, xy[k]);
+    for (int k = 0; k < 3; k++) e[k] = hypot(xy[k][0] - xy[k + 1][0], xy[k][1] - xy[k + 1][1]);
+    double o1 = log2(e[0] / e[1]), o2 = log2(e[1] / e[2]);
+    fprintf(stderr, "bend tip dt-differences %.3e %.3e %.3e, orders %.3f %.3f\n", e[0], e[1], e[2], o1, o2);
+    ck_assert_double_gt(o1, 1.85);
+    ck_assert_double_gt(o2, 1.85);
+}
+END_TEST
+
+START_TEST(coupled_dynamic_is_second_order_in_time)
+{
+    /* oscill over 0.1 s: tip position for dt, dt/2, dt/4, dt/8 */
+    double xy[4][2], e[3];
+    double dt0 = 1e-3;
+    for (int k = 0; k < 4; k++) tip_at("oscill", dt0 / (1 << k), 0.1, NULL, xy[k]);
+    for (int k = 0; k < 3; k++) e[k] = hypot(xy[k][0] - xy[k + 1][0], xy[k][1] - xy[k + 1][1]);
+    double o1 = log2(e[0] / e[1]), o2 = log2(e[1] / e[2]);
+    fprintf(stderr, "oscill tip dt-differences %.3e %.3e %.3e, orders %.3f %.3f\n", e[0], e[1], e[2], o1, o2);
+    ck_assert_double_gt(o1, 1.85);
+    ck_assert_double_gt(o2, 1.85);
+}
+END_TEST
+
+/* ---- oscill ---------------------------------------------------------------------------- */
+
+typedef struct { double amp_early, amp_late; double t_split; } osc_stats;
+
+static void osc_probe(const lce_split *s, void *ctx)
+{
+    osc_stats *o = ctx;
+    double y = fabs(s->rod->y[s->n_s]);
+    if (s->t < o->t_split) { if (y > o->amp_early) o->amp_early = y; }
+    else if (y > o->amp_late) o->amp_late = y;
+}
+
+static osc_stats run_osc(double J, double t_end)
+{
+    lce_params p;
+    load(&p, "oscill");
+    set(&p, "n_s=16");
+    set(&p, "n_z=8");
+    set(&p, "adapt=off");
+    set(&p, "dt=5e-4");
+    char kv[64];
+    snprintf(kv, sizeof kv, "J=%.17g", J);
+    set(&p, kv);
+    lce_split *s = lce_split_alloc(&p);
+    ck_assert_ptr_nonnull(s);
+    osc_stats o = {0, 0, 0.2};
+    ck_assert_int_eq(run_to(s, t_end, osc_probe, &o), LCE_OK);
+    lce_split_free(s);
+    return o;
+}
+
+START_TEST(oscill_grows_with_light_not_without)
+{
+    osc_stats lit = run_osc(1e4, 1.0);
+    osc_stats dark = run_osc(0.0, 1.0);
+    fprintf(stderr, "oscill amplitude: lit %.3e -> %.3e, dark %.3e -> %.3e\n", lit.amp_early,
+            lit.amp_late, dark.amp_early, dark.amp_late);
+    ck_assert_double_gt(lit.amp_late, 3.0 * lit.amp_early);
+    ck_assert_double_lt(fabs(dark.amp_late - dark.amp_early), 0.01 * dark.amp_early);
+}
+END_TEST
+
+/* ---- failures --------------------------------------------------------------------------- */
+
+START_TEST(failing_split_is_retried_then_reported_with_partial_output)
+{
+    lce_params p;
+    load(&p, "bend");
+    set(&p, "n_s=8");
+    set(&p, "n_z=4");
+    set(&p, "split_max=1");     /* the staggered iteration can never confirm convergence */
+    set(&p, "split_tol=1e-15");
+    set(&p, "dt_min=1e-3");
+    lce_split *s = lce_split_alloc(&p);
+    ck_assert_ptr_nonnull(s);
+    mk_tmp();
+    int rc = lce_split_run(s, tmpdir, NULL, NULL, NULL);
+    ck_assert_int_eq(rc, LCE_ESPLIT);
+    ck_assert_ptr_nonnull(s->fail_stage);
+    ck_assert_str_eq(s->fail_stage, "split iteration");
+    ck_assert(s->st.rejected_steps >= 4);
+    ck_assert(!exists(tmpdir, "history.tsv"));
+    ck_assert(exists(tmpdir, "history.partial.tsv"));
+    rm_tmp();
+    lce_split_free(s);
+}
+END_TEST
+
+START_TEST(interrupt_keeps_partial_output)
+{
+    lce_params p;
+    load(&p, "bend");
+    set(&p, "n_s=8");
+    set(&p, "n_z=4");
+    lce_split *s = lce_split_alloc(&p);
+    ck_assert_ptr_nonnull(s);
+    mk_tmp();
+    volatile sig_atomic_t stop = 1;
+    ck_assert_int_eq(lce_split_run(s, tmpdir, &stop, NULL, NULL), LCE_EINTR);
+    ck_assert(!exists(tmpdir, "history.tsv"));
+    ck_assert(exists(tmpdir, "history.partial.tsv"));
+    rm_tmp();
+    lce_split_free(s);
+}
+END_TEST
+
+/* ---- no allocation in the time loop ------------------------------------------------------ */
+
+START_TEST(time_loop_does_not_allocate)
+{
+    const char *scenes[] = {"photostress", "bend", "oscill"};
+    for (int k = 0; k < 3; k++) {
+        lce_params p;
+        load(&p, scenes[k]);
+        set(&p, "n_s=10");
+        set(&p, "n_z=6");
+        set(&p, "adapt=off");
+        set(&p, k == 2 ? "dt=5e-4" : "dt=0.05");
+        lce_split *s = lce_split_alloc(&p);
+        ck_assert_ptr_nonnull(s);
+        ck_assert_int_eq(run_to(s, 2 * p.dt, NULL, NULL), LCE_OK); /* warm up */
+        struct mallinfo2 m0 = mallinfo2();
+        ck_assert_int_eq(run_to(s, 50 * p.dt, NULL, NULL), LCE_OK);
+        struct mallinfo2 m1 = mallinfo2();
+        ck_assert_msg(m1.uordblks == m0.uordblks && m1.hblkhd == m0.hblkhd,
+                      "%s: heap in use changed by %ld bytes over 48 steps", scenes[k],
+                      (long)m1.uordblks - (long)m0.uordblks);
+        lce_split_free(s);
+    }
+}
+END_TEST
+
+int main(void)
+{
+    Suite *su = suite_create("split");
+    TCase *tc = tcase_create("scenes");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, photostress_saturates_at_predicted_stress);
+    tcase_add_test(tc, bend_thermal_is_negligible_chemical_bends_and_returns);
+    tcase_add_test(tc, coupled_scheme_is_second_order_in_time);
+    tcase_add_test(tc, coupled_dynamic_is_second_order_in_time);
+    tcase_add_test(tc, oscill_grows_with_light_not_without);
+    tcase_add_test(tc, failing_split_is_retried_then_reported_with_partial_output);
+    tcase_add_test(tc, interrupt_keeps_partial_output);
+    tcase_add_test(tc, time_loop_does_not_allocate);
+    suite_add_tcase(su, tc);
+    SRunner *sr = srunner_create(su);
+    srunner_run_all(sr, CK_NORMAL);
+    int nf = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+}
