@@ -180,7 +180,9 @@ static int set_value(lce_params *p, int k, const char *v, size_t vlen, const whe
         return LCE_OK;
     }
     /* Decimal only: strtod would also take hexadecimal floats ("0x1p-3"). */
-    if (strpbrk(buf, "xX")) return fail(w, key->name, nlen, "not a decimal number: '%s'", q);
+    const char *digits = buf + (buf[0] == '+' || buf[0] == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X'))
+        return fail(w, key->name, nlen, "not a decimal number: '%s'", q);
     double x = strtod(buf, &end);
     int range_err = errno == ERANGE;
     if (end == buf) return fail(w, key->name, nlen, "not a number: '%s'", q);

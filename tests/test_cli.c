@@ -1,0 +1,472 @@
+/* test_cli.c -- the program's refusals of bad input, through the binary.
+ *
+ * The binary is $LCE_BIN (default bin/lcebeam; `make test` sets it); if it is missing it is
+ * built with `make bin/lcebeam`.  Bad input must give exit status 2, exactly one line on
+ * stderr ("FILE:LINE: key 'x': reason", "--set: key 'x': reason" or
+ * "FILE: cannot open: reason"), nothing on stdout, and no output directory.  `params`
+ * prints a scene that `params` reads back to the same text.  `run` on good input (the
+ * solver) is not exercised here.
+ */
+#include <check.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "params.h"
+
+static char bin[PATH_MAX];      /* absolute path of the program */
+static char root[PATH_MAX];     /* repository root (cwd of the test) */
+static char tmp[PATH_MAX];      /* scratch directory of this suite */
+
+typedef struct {
+    int status;  /* exit status, or 128 + signal */
+    char *out, *err;
+    size_t nout, nerr;
+} result;
+
+static char *read_all(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    ck_assert_msg(f != NULL, "cannot open %s", path);
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    ck_assert_ptr_nonnull(buf);
+    size_t r;
+    while ((r = fread(buf + len, 1, cap - len - 1, f)) > 0) {
+        len += r;
+        if (cap - len - 1 == 0) {
+            cap *= 2;
+            buf = realloc(buf, cap);
+            ck_assert_ptr_nonnull(buf);
+        }
+    }
+    fclose(f);
+    buf[len] = '\0';
+    *n = len;
+    return buf;
+}
+
+/* Run the program with args (NULL-terminated, without argv[0]) in directory cwd
+ * (NULL: the repository root); stdout and stderr are captured. */
+static result run_in(const char *cwd, const char *const *args)
+{
+    static int seq;
+    char po[PATH_MAX + 32], pe[PATH_MAX + 32];
+    snprintf(po, sizeof po, "%s/stdout.%d", tmp, seq);
+    snprintf(pe, sizeof pe, "%s/stderr.%d", tmp, seq++);
+    const char *argv[64];
+    int n = 0;
+    argv[n++] = bin;
+    while (args[n - 1] && n < 63) { argv[n] = args[n - 1]; n++; }
+    argv[n] = NULL;
+    fflush(NULL);
+    pid_t pid = fork();
+    ck_assert_int_ge(pid, 0);
+    if (pid == 0) {
+        int fo = open(po, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fe = open(pe, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fi = open("/dev/null", O_RDONLY);
+        if (fo < 0 || fe < 0 || fi < 0) _exit(126);
+        dup2(fi, 0);
+        dup2(fo, 1);
+        dup2(fe, 2);
+        if (chdir(cwd ? cwd : root) != 0) _exit(126);
+        char *av[64];
+        for (int i = 0; i <= n; i++) av[i] = argv[i] ? strdup(argv[i]) : NULL;
+        execv(bin, av);
+        _exit(127);
+    }
+    int ws;
+    ck_assert_int_eq(waitpid(pid, &ws, 0), pid);
+    result r;
+    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+    r.out = read_all(po, &r.nout);
+    r.err = read_all(pe, &r.nerr);
+    unlink(po);
+    unlink(pe);
+    return r;
+}
+
+static result run(const char *const *args) { return run_in(NULL, args); }
+
+static void result_free(result *r)
+{
+    free(r->out);
+    free(r->err);
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return lstat(path, &st) == 0;
+}
+
+/* Write a scene into the scratch directory; returns its absolute path (static buffer). */
+static const char *scene(const char *base, const char *text, size_t len)
+{
+    static char path[PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/%s", tmp, base);
+    FILE *f = fopen(path, "wb");
+    ck_assert_ptr_nonnull(f);
+    ck_assert_uint_eq(fwrite(text, 1, len, f), len);
+    ck_assert_int_eq(fclose(f), 0);
+    return path;
+}
+
+/* Exit status 2, exactly one line on stderr starting with prefix and containing reason,
+ * nothing on stdout. */
+static void assert_refused(result *r, const char *what, const char *prefix, const char *reason)
+{
+    ck_assert_msg(r->status == 2, "%s: exit status %d, want 2 (stderr: %s)", what, r->status, r->err);
+    ck_assert_msg(r->nout == 0, "%s: stdout not empty: [%s]", what, r->out);
+    ck_assert_msg(r->nerr > 0 && r->err[r->nerr - 1] == '\n', "%s: stderr not one line: [%s]", what, r->err);
+    ck_assert_msg(memchr(r->err, '\n', r->nerr - 1) == NULL, "%s: stderr has more than one line: [%s]",
+                  what, r->err);
+    ck_assert_msg(strlen(r->err) == r->nerr, "%s: NUL byte on stderr", what);
+    ck_assert_msg(strncmp(r->err, prefix, strlen(prefix)) == 0, "%s: stderr [%s], want prefix [%s]", what,
+                  r->err, prefix);
+    if (reason)
+        ck_assert_msg(strstr(r->err, reason) != NULL, "%s: stderr [%s] lacks [%s]", what, r->err, reason);
+}
+
+/* ---------------------------------------------------------------- fixture */
+
+static void setup(void)
+{
+    if (!getcwd(root, sizeof root)) ck_abort_msg("getcwd: %s", strerror(errno));
+    const char *b = getenv("LCE_BIN");
+    if (!b || !*b) b = "bin/lcebeam";
+    if (access(b, X_OK) != 0 && strcmp(b, "bin/lcebeam") == 0) {
+        if (system("make bin/lcebeam >/dev/null 2>&1") != 0) fprintf(stderr, "make bin/lcebeam failed\n");
+    }
+    /* absolute, because some runs chdir into the scratch directory */
+    if (b[0] == '/') snprintf(bin, sizeof bin, "%s", b);
+    else if ((size_t)snprintf(bin, sizeof bin, "%s/%s", root, b) >= sizeof bin) ck_abort_msg("path too long");
+    snprintf(tmp, sizeof tmp, "/tmp/lce_test_cli.XXXXXX");
+    if (!mkdtemp(tmp)) ck_abort_msg("mkdtemp: %s", strerror(errno));
+}
+
+static void teardown(void)
+{
+    char cmd[PATH_MAX + 32];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
+    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
+}
+
+START_TEST(test_binary_exists)
+{
+    ck_assert_msg(access(bin, X_OK) == 0, "no program at %s (set LCE_BIN or run make bin/lcebeam)", bin);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- plain command line */
+
+START_TEST(test_help)
+{
+    result r = run((const char *[]){"--help", NULL});
+    ck_assert_msg(r.status == 0, "--help: exit %d", r.status);
+    ck_assert_msg(strstr(r.out, "run") && strstr(r.out, "params") && strstr(r.out, "--set"),
+                  "--help text lacks the commands: [%s]", r.out);
+    ck_assert_msg(r.nerr == 0, "--help wrote to stderr: [%s]", r.err);
+    result_free(&r);
+}
+END_TEST
+
+START_TEST(test_bad_command_line)
+{
+    static const struct { const char *args[6]; const char *prefix; } bad[] = {
+        {{"frobnicate", NULL}, "lcebeam: unknown command 'frobnicate'"},
+        {{"Run", "data/bend.scene", NULL}, "lcebeam: unknown command"},
+        {{"run", NULL}, "lcebeam: run needs a scene file"},
+        {{"params", NULL}, "lcebeam: params needs a scene file"},
+        {{"run", "--out", "x", NULL}, ""},
+        {{"run", "data/bend.scene", "--bogus", NULL}, "lcebeam: unknown argument '--bogus'"},
+        {{"params", "data/bend.scene", "--out", "x", NULL}, "lcebeam: unknown argument '--out'"},
+        {{"run", "data/bend.scene", "--set", NULL}, "--set: "},
+        {{"run", "data/bend.scene", "--out", NULL}, "--out: "},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char what[64];
+        snprintf(what, sizeof what, "command line %zu", i);
+        result r = run(bad[i].args);
+        assert_refused(&r, what, bad[i].prefix, NULL);
+        result_free(&r);
+    }
+    ck_assert(!exists("x"));
+    /* no arguments at all: status 2, the usage on stderr, nothing on stdout */
+    result r = run((const char *[]){NULL});
+    ck_assert_int_eq(r.status, 2);
+    ck_assert_uint_eq(r.nout, 0);
+    ck_assert_ptr_nonnull(strstr(r.err, "usage"));
+    result_free(&r);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- bad scene files */
+
+typedef struct {
+    const char *what, *text;
+    size_t len;          /* 0: strlen */
+    int line;            /* 0: no line in the message */
+    const char *key;     /* NULL: no key */
+    const char *reason;
+} bad_case;
+
+#define C(what, text, line, key, reason) {what, text, 0, line, key, reason}
+static const bad_case BAD[] = {
+    C("empty file", "", 0, NULL, "empty scene"),
+    {"binary garbage", "\x7f" "ELF\x02\x01\x01\x00\x00\xff\xfe", 11, 1, "", "NUL byte"},
+    C("unknown key", "L = 5e-3\nfoo = 1\n", 2, "foo", "unknown key"),
+    C("duplicate key", "L = 5e-3\nw = 5e-3\nL = 6e-3\n", 3, "L", "duplicate key"),
+    C("missing '='", "L 5e-3\n", 1, "L", "missing '='"),
+    C("malformed number", "E = 1e8x\n", 1, "E", "trailing garbage"),
+    C("NaN", "E = NaN\n", 1, "E", "not a finite number"),
+    C("inf", "J = inf\n", 1, "J", "not a finite number"),
+    C("1e308", "L = 1e308\n", 1, "L", "out of range"),
+    C("1e-400", "Gamma = 1e-400\n", 1, "Gamma", "cannot be represented"),
+    C("negative size", "h = -1e-5\n", 1, "h", "out of range"),
+    C("n_z = 0", "n_z = 0\n", 1, "n_z", "out of range"),
+    C("1e9 elements", "n_s = 100000\nn_z = 10000\n", 2, "n_z", "more than 4e6"),
+    C("lit_from >= lit_to", "lit_from = 0.6\nlit_to = 0.6\n", 2, "lit_to", "less than"),
+    C("negative pulse", "pulse_off = -1\n", 1, "pulse_off", "out of range"),
+    C("unknown bc", "bc = hinged\n", 1, "bc", "unknown word 'hinged'"),
+    C("unknown effects", "effects = all\n", 1, "effects", "unknown word"),
+    C("CRLF, error on line 3", "L = 5e-3\r\nw = 5e-3\r\nk_a = 0\r\n", 3, "k_a", "out of range"),
+    C("BOM, error on line 1", "\xEF\xBB\xBFn_s = 40.0\n", 1, "n_s", "whole number"),
+    C("hex float", "L = 0x1p-8\n", 1, "L", "not a decimal number"),
+};
+#define NBAD ((int)(sizeof BAD / sizeof BAD[0]))
+
+static void expected_prefix(char *buf, size_t len, const char *path, int line, const char *key)
+{
+    if (key && line > 0) snprintf(buf, len, "%s:%d: key '%s': ", path, line, key);
+    else if (key) snprintf(buf, len, "%s: key '%s': ", path, key);
+    else snprintf(buf, len, "%s: ", path);
+}
+
+/* `run` refuses it without creating --out, and `params` refuses it without output. */
+START_TEST(test_bad_scene)
+{
+    const bad_case *b = &BAD[_i];
+    char base[32], outdir[PATH_MAX + 32], prefix[PATH_MAX + 128];
+    snprintf(base, sizeof base, "bad%d.scene", _i);
+    const char *path = scene(base, b->text, b->len ? b->len : strlen(b->text));
+    char p[PATH_MAX + 64];
+    snprintf(p, sizeof p, "%s", path);
+    snprintf(outdir, sizeof outdir, "%s/out%d/nested", tmp, _i);
+    expected_prefix(prefix, sizeof prefix, p, b->line, b->key);
+
+    result r = run((const char *[]){"run", p, "--out", outdir, NULL});
+    assert_refused(&r, b->what, prefix, b->reason);
+    result_free(&r);
+    snprintf(outdir, sizeof outdir, "%s/out%d", tmp, _i);
+    ck_assert_msg(!exists(outdir), "%s: %s was created", b->what, outdir);
+
+    r = run((const char *[]){"params", p, NULL});
+    assert_refused(&r, b->what, prefix, b->reason);
+    result_free(&r);
+}
+END_TEST
+
+/* Without --out the default out/NAME must not appear either (run in the scratch dir). */
+START_TEST(test_default_out_not_created)
+{
+    const char *path = scene("dflt.scene", "L = 5e-3\nL = 5e-3\n", 18);
+    char p[PATH_MAX + 64], outd[PATH_MAX + 8];
+    snprintf(p, sizeof p, "%s", path);
+    result r = run_in(tmp, (const char *[]){"run", p, NULL});
+    char prefix[PATH_MAX + 128];
+    expected_prefix(prefix, sizeof prefix, p, 2, "L");
+    assert_refused(&r, "default out", prefix, "duplicate");
+    result_free(&r);
+    snprintf(outd, sizeof outd, "%s/out", tmp);
+    ck_assert_msg(!exists(outd), "%s was created", outd);
+}
+END_TEST
+
+START_TEST(test_missing_file_and_directory)
+{
+    char p[PATH_MAX + 64], want[PATH_MAX + 128], outdir[PATH_MAX + 16];
+    snprintf(outdir, sizeof outdir, "%s/o", tmp);
+    snprintf(p, sizeof p, "%s/nope.scene", tmp);
+    snprintf(want, sizeof want, "%s: cannot open: ", p);
+    result r = run((const char *[]){"run", p, "--out", outdir, NULL});
+    assert_refused(&r, "missing file", want, "No such file or directory");
+    result_free(&r);
+
+    snprintf(want, sizeof want, "%s: cannot open: ", tmp);
+    r = run((const char *[]){"run", tmp, "--out", outdir, NULL});
+    assert_refused(&r, "directory", want, "Is a directory");
+    result_free(&r);
+
+    r = run((const char *[]){"params", p, NULL});
+    assert_refused(&r, "params missing file", "", "cannot open");
+    result_free(&r);
+    ck_assert(!exists(outdir));
+}
+END_TEST
+
+START_TEST(test_megabyte_line)
+{
+    size_t n = (1u << 20) + 8;
+    char *t = malloc(n);
+    ck_assert_ptr_nonnull(t);
+    memset(t, '1', n);
+    memcpy(t, "E = ", 4);
+    t[n - 1] = '\n';
+    const char *path = scene("mb.scene", t, n);
+    free(t);
+    char p[PATH_MAX + 64], prefix[PATH_MAX + 128], outdir[PATH_MAX + 16];
+    snprintf(p, sizeof p, "%s", path);
+    snprintf(outdir, sizeof outdir, "%s/mb", tmp);
+    expected_prefix(prefix, sizeof prefix, p, 1, "E");
+    result r = run((const char *[]){"run", p, "--out", outdir, NULL});
+    assert_refused(&r, "1 MB line", prefix, "value too long");
+    ck_assert_uint_lt(r.nerr, 4096);
+    result_free(&r);
+    ck_assert(!exists(outdir));
+}
+END_TEST
+
+/* ---------------------------------------------------------------- --set */
+
+START_TEST(test_bad_set)
+{
+    static const struct { const char *arg, *key, *reason; } bad[] = {
+        {"L=0", "L", "out of range"},
+        {"n_z=0", "n_z", "out of range"},
+        {"J=nan", "J", "not a finite number"},
+        {"E=1e400", "E", "cannot be represented"},
+        {"foo=1", "foo", "unknown key"},
+        {"bc=free", "bc", "unknown word"},
+        {"L", "L", "missing '='"},
+        {"L=", "L", "missing value"},
+        {"=1", "", "missing key"},
+        {"n_s=40.0", "n_s", "whole number"},
+        {"lit_from=0.9", "lit_from", "less than lit_to"},      /* cross-key, via validate */
+        {"tip_angle0=0.2", "tip_angle0", "clamped-free"},      /* photostress is clamped-clamped */
+    };
+    char outdir[PATH_MAX + 16], prefix[128];
+    snprintf(outdir, sizeof outdir, "%s/setout", tmp);
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(prefix, sizeof prefix, "--set: key '%s': ", bad[i].key);
+        result r = run((const char *[]){"run", "data/photostress.scene", "--set", "J=1000", "--set",
+                                        bad[i].arg, "--out", outdir, NULL});
+        assert_refused(&r, bad[i].arg, prefix, bad[i].reason);
+        result_free(&r);
+        ck_assert_msg(!exists(outdir), "--set %s: %s was created", bad[i].arg, outdir);
+        /* the --set=key=value spelling and `params` refuse it the same way */
+        char joined[128];
+        snprintf(joined, sizeof joined, "--set=%s", bad[i].arg);
+        r = run((const char *[]){"params", "data/photostress.scene", joined, NULL});
+        assert_refused(&r, joined, prefix, bad[i].reason);
+        result_free(&r);
+    }
+}
+END_TEST
+
+/* ---------------------------------------------------------------- params */
+
+static void params_round_trip(const char *scene_path, const char *const *extra, const char *tag)
+{
+    const char *args[16] = {"params", scene_path};
+    int n = 2;
+    for (int i = 0; extra && extra[i]; i++) args[n++] = extra[i];
+    args[n] = NULL;
+    result a = run(args);
+    ck_assert_msg(a.status == 0, "%s: params exit %d: %s", tag, a.status, a.err);
+    ck_assert_msg(a.nerr == 0, "%s: params wrote to stderr: %s", tag, a.err);
+    ck_assert_int_eq(a.nout > 0, 1);
+    char base[64];
+    snprintf(base, sizeof base, "%s.scene", tag);
+    char p[PATH_MAX + 64];
+    snprintf(p, sizeof p, "%s", scene(base, a.out, a.nout));
+    result b = run((const char *[]){"params", p, NULL});
+    ck_assert_msg(b.status == 0, "%s: params of params output: exit %d: %s", tag, b.status, b.err);
+    ck_assert_msg(a.nout == b.nout && memcmp(a.out, b.out, a.nout) == 0,
+                  "%s: params output changed on re-reading:\n%s\n---\n%s", tag, a.out, b.out);
+
+    /* and it is the library's reading of the same input, bit for bit */
+    lce_params x, y;
+    char err[1024];
+    lce_params_defaults(&x);
+    ck_assert_msg(lce_params_read_file(&x, scene_path, err, sizeof err) == LCE_OK, "%s", err);
+    for (int i = 0; extra && extra[i]; i++)
+        if (strcmp(extra[i], "--set") == 0)
+            ck_assert_msg(lce_params_set(&x, extra[++i], err, sizeof err) == LCE_OK, "%s", err);
+    lce_params_defaults(&y);
+    ck_assert_msg(lce_params_read_buffer(&y, "out", a.out, a.nout, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_msg(memcmp(&x, &y, offsetof(lce_params, name)) == 0, "%s: params output differs from the scene",
+                  tag);
+    result_free(&a);
+    result_free(&b);
+}
+
+START_TEST(test_params_round_trip)
+{
+    params_round_trip("data/photostress.scene", NULL, "photostress");
+    params_round_trip("data/bend.scene", NULL, "bend");
+    params_round_trip("data/oscill.scene", NULL, "oscill");
+    params_round_trip("data/photostress.scene", (const char *[]){"--set", "J=1000", "--set", "h_c=5", NULL},
+                      "photostress_J1000_air");
+    params_round_trip("data/bend.scene", (const char *[]){"--set", "effects=thermal", "--set", "n_s=+17",
+                                                         "--set", "dt=0.1234567890123456789", NULL},
+                      "bend_thermal");
+}
+END_TEST
+
+START_TEST(test_params_shows_override)
+{
+    result r = run((const char *[]){"params", "data/photostress.scene", "--set", "J=1000", "--set", "J=2e3", NULL});
+    ck_assert_int_eq(r.status, 0);
+    ck_assert_msg(strstr(r.out, "\nJ = 2000\n") != NULL, "no 'J = 2000' line in:\n%s", r.out);
+    ck_assert_msg(strstr(r.out, "\nbc = clamped-clamped\n") != NULL, "no bc line in:\n%s", r.out);
+    /* every key is printed exactly once */
+    for (int k = 0; k < lce_params_nkeys(); k++) {
+        char pat[80];
+        snprintf(pat, sizeof pat, "\n%s = ", lce_params_key(k));
+        const char *hit = k == 0 ? (strncmp(r.out, pat + 1, strlen(pat) - 1) == 0 ? r.out : NULL)
+                                 : strstr(r.out, pat);
+        ck_assert_msg(hit != NULL, "key %s not printed", lce_params_key(k));
+        if (k > 0) ck_assert_msg(strstr(hit + 1, pat) == NULL, "key %s printed twice", lce_params_key(k));
+    }
+    result_free(&r);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- suite */
+
+static Suite *cli_suite(void)
+{
+    Suite *s = suite_create("cli");
+    TCase *tc = tcase_create("cli");
+    tcase_add_unchecked_fixture(tc, setup, teardown);
+    tcase_set_timeout(tc, 60);
+    tcase_add_test(tc, test_binary_exists);
+    tcase_add_test(tc, test_help);
+    tcase_add_test(tc, test_bad_command_line);
+    tcase_add_loop_test(tc, test_bad_scene, 0, NBAD);
+    tcase_add_test(tc, test_default_out_not_created);
+    tcase_add_test(tc, test_missing_file_and_directory);
+    tcase_add_test(tc, test_megabyte_line);
+    tcase_add_test(tc, test_bad_set);
+    tcase_add_test(tc, test_params_round_trip);
+    tcase_add_test(tc, test_params_shows_override);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(cli_suite());
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
