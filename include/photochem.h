@@ -18,7 +18,11 @@ typedef struct {
     double *nc;               /* n_c at the end of the step (current iterate) */
     double *J;                /* layer-average intensity at the end of the step [W/m^2] */
     double *H;                /* heat source (eq. 4), layer and time average over the step [W/m^3] */
-    double *scratch;          /* private work space */
+    double *scratch;          /* private work space [8*n_z] */
+    /* private cache (decay = off): m = expm1((dz/d)(1 - n_c)) per layer, the factor the
+     * exact update multiplies; m0 belongs to nc0 when mtag0[k] == nc0[k] (so a caller
+     * that writes nc0 directly only costs a recomputation, never a wrong answer). */
+    double *m0, *m, *mtag0;
     const lce_params *p;
 } lce_photo;
 

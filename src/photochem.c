@@ -1,0 +1,305 @@
+/* photochem.c -- light attenuation and cis fraction through the thickness of every
+ * cross-section: Beer-Lambert (eq. 5), the cis kinetics (eq. 2), the heat source
+ * (eq. 4) and the spontaneous strain moments (eqs. 1, 10, 11).
+ *
+ * Layers j = 0..n_z-1 of thickness dz (j = 0 bottom); n_c is a layer average, constant
+ * within the layer, so J decays exactly exponentially across a layer (eq. 5):
+ *   J_out = J_in e^{-a_j},  a_j = (dz/d)(1 - n_c,j)   (optical thickness of the layer),
+ *   layer average J = (J_in - J_out)/a_j,   int_layer n_t J dz = d (J_in - J_out).
+ *
+ * decay = off (all scenes): with u = 1 - n_c, x = depth from the lit face and the optical
+ * depth U(x) = (1/d) int_0^x u, eqs. (2) and (5) give dU/dt = -Gamma J0 (1 - e^{-U})
+ * pointwise in x, hence EXACTLY
+ *   e^{U(x,t+dt)} - 1 = (e^{U(x,t)} - 1) q,   q = exp(-Gamma int J0 dt).
+ * U at the layer interfaces is a cumulative sum of the a_j (exact for layer averages), so
+ * the update of the layer averages is exact in z and, for constant J0, in t.  In
+ * multiplicative form, with m_j = e^{a_j} - 1 and r_k = q e^{U_k}/e^{U'_k} (r_0 = q):
+ *   m'_j = r_k m_j,   r_{k+1} = r_k (1 + m_j)/(1 + r_k m_j),
+ *   a_j - a'_j = log1p(m_j s_k/(1 + r_k m_j)),  s_k = 1 - r_k, s_{k+1} = s_k/(1 + r_k m_j),
+ * one log1p and one division per layer, no cancellation (m is cached between steps).
+ * int J0 dt over the step is the trapezoid dt (Jsurf0 + Jsurf1)/2 (second order when the
+ * entering intensity varies with theta).  If the lit face flips within the step, the
+ * signed intensity (+Jsurf on top, -Jsurf below) is taken linear over the step: face0
+ * receives the triangle before its zero, dt Jsurf0 w/2 with w = Jsurf0/(Jsurf0 + Jsurf1),
+ * and then face1 the rest, dt Jsurf1 (1 - w)/2 (exact for a linear c(t), O(dt^3) per step).
+ * Heat source, exact for the computed n_c: dU/dt = -Gamma J0 + Gamma J0 e^{-U} gives
+ * int int_layer n_t J dz dt = (d/Gamma)(a_j - a'_j), i.e. H_j = zeta (n_c' - n_c)/(Gamma dt)
+ * (every absorbed photon makes one cis).  Gamma = 0: n_c frozen, H from the fixed profile.
+ * No relaxation with decay = off, so no indirect heating either.
+ *
+ * decay = on: the analytic update of eq. (2) with J frozen over the step,
+ *   n_c(t+dt) = n_eq + (n_c - n_eq) exp(-(Gamma J + 1/tau) dt),  n_eq = Gamma J/(Gamma J + 1/tau),
+ * with J the layer-average intensity, the trapezoid of J at both ends of the step
+ * (predictor: J at the start; one corrector with J from the predicted end state), which is
+ * second order in dt; at a flip of the lit face the two triangles as above.  H (eq. 4) is the trapezoid of zeta d (J_in - J_out)/dz plus the
+ * indirect term (U - Delta) n_c/tau.
+ *
+ * Strain moments (eqs. 1, 10, 11): with layer-constant values, int_layer z dz = z_j dz
+ * exactly, so <eps_p> = mean_j eps_j and (A/I)<-z eps_p> = (12/h^2) mean_j(-z_j eps_j).
+ */
+#include "photochem.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+lce_photo *lce_photo_alloc(const lce_params *p, int n_cs)
+{
+    if (!p || n_cs < 1 || p->n_z < 1 || !(p->h > 0.0) || !(p->d > 0.0)) return NULL;
+    lce_photo *ph = calloc(1, sizeof *ph);
+    if (!ph) return NULL;
+    size_t n = (size_t)n_cs * (size_t)p->n_z;
+    ph->n_cs = n_cs;
+    ph->n_z = p->n_z;
+    ph->dz = p->h / p->n_z;
+    ph->p = p;
+    ph->nc0 = calloc(n, sizeof(double));
+    ph->nc = calloc(n, sizeof(double));
+    ph->J = calloc(n, sizeof(double));
+    ph->H = calloc(n, sizeof(double));
+    ph->m0 = calloc(n, sizeof(double));
+    ph->m = calloc(n, sizeof(double));
+    ph->mtag0 = calloc(n, sizeof(double));
+    ph->scratch = calloc(8 * (size_t)p->n_z, sizeof(double));
+    if (!ph->nc0 || !ph->nc || !ph->J || !ph->H || !ph->m0 || !ph->m || !ph->mtag0 ||
+        !ph->scratch) {
+        lce_photo_free(ph);
+        return NULL;
+    }
+    /* n_c = 0 everywhere (SCENES.md); the cache then holds expm1(dz/d). */
+    double m_fresh = expm1(ph->dz / p->d);
+    for (size_t k = 0; k < n; k++) {
+        ph->m0[k] = ph->m[k] = m_fresh;
+        ph->mtag0[k] = 0.0;
+    }
+    return ph;
+}
+
+void lce_photo_free(lce_photo *ph)
+{
+    if (!ph) return;
+    free(ph->nc0);
+    free(ph->nc);
+    free(ph->J);
+    free(ph->H);
+    free(ph->m0);
+    free(ph->m);
+    free(ph->mtag0);
+    free(ph->scratch);
+    free(ph);
+}
+
+/* Layer order from the lit face: k-th layer below face +1 (top) is n_z-1-k. */
+static inline int first_layer(int face, int n_z) { return face > 0 ? n_z - 1 : 0; }
+static inline int layer_step(int face) { return face > 0 ? -1 : 1; }
+
+/* ---- decay = off: exact update ------------------------------------------------------ */
+
+/* Expose one column (optical thicknesses a[], factors m[] = expm1(a)) to the fluence
+ * E = Gamma int J0 dt entering through `face`: exact update of eq. (2) with (5). */
+static void expose_exact(int n_z, int face, double E, double *a, double *m)
+{
+    double r = exp(-E), s = -expm1(-E);
+    int j = first_layer(face, n_z), dj = layer_step(face);
+    for (int k = 0; k < n_z; k++, j += dj) {
+        double rm = r * m[j];
+        double inv = 1.0 / (1.0 + rm);
+        double da = log1p(m[j] * s * inv);   /* a_j - a'_j >= 0 */
+        double an = a[j] - da;
+        a[j] = an > 0.0 ? an : 0.0;
+        r *= (1.0 + m[j]) * inv;
+        s *= inv;
+        m[j] = rm;
+    }
+}
+
+/* Gamma = 0: the profile is frozen; add zeta d (J_in - J_out)/dz for the mean entering
+ * intensity jm over the layers (H += ...). */
+static void absorb_frozen(int n_z, int face, double jm, double zd_dz, const double *m, double *H)
+{
+    double D = 1.0; /* e^{U_k} at the layer's entry interface */
+    int j = first_layer(face, n_z), dj = layer_step(face);
+    for (int k = 0; k < n_z; k++, j += dj) {
+        double Dn = D * (1.0 + m[j]);
+        H[j] += zd_dz * jm * m[j] / Dn;   /* J_in - J_out = J0 (1/D - 1/Dn) */
+        D = Dn;
+    }
+}
+
+/* Layer-average J for the entering intensity j0 through `face`: J0 e^{-U_k} (1-e^{-a})/a. */
+static void layer_average_J(int n_z, int face, double j0, const double *a, const double *m,
+                            double *J)
+{
+    double D = 1.0;
+    int j = first_layer(face, n_z), dj = layer_step(face);
+    for (int k = 0; k < n_z; k++, j += dj) {
+        double Dn = D * (1.0 + m[j]);
+        J[j] = a[j] > 0.0 ? j0 * m[j] / (Dn * a[j]) : j0 / D;
+        D = Dn;
+    }
+}
+
+static int step_exact(lce_photo *ph, double dt, const double *Jsurf0, const signed char *face0,
+                      const double *Jsurf1, const signed char *face1)
+{
+    const lce_params *p = ph->p;
+    const int n_z = ph->n_z;
+    const double c = ph->dz / p->d;             /* a = c (1 - n_c) */
+    const double G = p->Gamma;
+    const double zd_dz = p->zeta * p->d / ph->dz;
+    double *a = ph->scratch, *a_in = ph->scratch + n_z;
+    for (int i = 0; i < ph->n_cs; i++) {
+        const double *n0 = ph->nc0 + (size_t)i * n_z;
+        double *m0 = ph->m0 + (size_t)i * n_z, *tag = ph->mtag0 + (size_t)i * n_z;
+        double *n1 = ph->nc + (size_t)i * n_z, *m = ph->m + (size_t)i * n_z;
+        double *H = ph->H + (size_t)i * n_z, *J = ph->J + (size_t)i * n_z;
+        for (int j = 0; j < n_z; j++) {
+            a[j] = a_in[j] = c * (1.0 - n0[j]);
+            if (tag[j] != n0[j]) {     /* nc0 written by the caller: refresh the cache */
+                m0[j] = expm1(a[j]);
+                tag[j] = n0[j];
+            }
+            m[j] = m0[j];
+            H[j] = 0.0;
+        }
+        /* Fluence (trapezoid), split between the faces if the lit face flips. */
+        if (!isfinite(Jsurf0[i]) || !isfinite(Jsurf1[i])) return LCE_ENAN;
+        int f0 = face0[i] > 0 ? 1 : -1, f1 = face1[i] > 0 ? 1 : -1;
+        double phi0 = 0.5 * dt * Jsurf0[i], phi1 = 0.5 * dt * Jsurf1[i];  /* [J/m^2] */
+        int nexp = (f0 == f1) ? 1 : 2;
+        if (nexp == 2) {
+            /* signed intensity linear in t, zero at the fraction w of the step: each face
+             * gets its triangle, dt Jsurf w/2 and dt Jsurf1 (1-w)/2 (O(dt^3) per step) */
+            double tot = Jsurf0[i] + Jsurf1[i];
+            double w = tot > 0.0 ? Jsurf0[i] / tot : 0.5;
+            phi0 *= w;
+            phi1 *= 1.0 - w;
+        }
+        int fe[2] = {f0, f1};
+        double phie[2] = {f0 == f1 ? phi0 + phi1 : phi0, phi1};
+        for (int e = 0; e < nexp; e++) {
+            if (!(phie[e] > 0.0)) continue;
+            if (G > 0.0) expose_exact(n_z, fe[e], G * phie[e], a, m);
+            else absorb_frozen(n_z, fe[e], phie[e] / dt, zd_dz, m, H);
+        }
+        double hs = (G > 0.0) ? zd_dz / (G * dt) : 0.0;   /* H = zeta d (a - a')/(Gamma dt dz) */
+        double chk = 0.0;
+        for (int j = 0; j < n_z; j++) {
+            n1[j] = 1.0 - a[j] / c;
+            if (G > 0.0) H[j] = hs * (a_in[j] - a[j]);
+            chk += n1[j] + H[j];
+        }
+        layer_average_J(n_z, f1, Jsurf1[i], a, m, J);   /* J at the end of the step */
+        if (!isfinite(chk)) return LCE_ENAN;
+    }
+    return LCE_OK;
+}
+
+/* ---- decay = on: analytic update with the trapezoid of J ------------------------------ */
+
+/* Beer-Lambert through a column of n_c: layer averages Jl and absorbed J_in - J_out (Ja). */
+static void beer_lambert(int n_z, int face, double j0, double c, const double *nc, double *Jl,
+                         double *Ja)
+{
+    double Jin = j0;
+    int j = first_layer(face, n_z), dj = layer_step(face);
+    for (int k = 0; k < n_z; k++, j += dj) {
+        double a = c * (1.0 - nc[j]);
+        double em = -expm1(-a);          /* 1 - e^{-a} */
+        Ja[j] = Jin * em;
+        Jl[j] = a > 0.0 ? Ja[j] / a : Jin;
+        Jin -= Ja[j];
+    }
+}
+
+/* eq. (2) with J frozen: n = n0 + (n_eq - n0)(1 - e^{-lambda dt}). */
+static void relax(int n_z, double G, double inv_tau, double dt, const double *n0, const double *J,
+                  double *n)
+{
+    for (int j = 0; j < n_z; j++) {
+        double gj = G * J[j], lam = gj + inv_tau;
+        n[j] = lam > 0.0 ? n0[j] + (gj / lam - n0[j]) * (-expm1(-lam * dt)) : n0[j];
+    }
+}
+
+static int step_decay(lce_photo *ph, double dt, const double *Jsurf0, const signed char *face0,
+                      const double *Jsurf1, const signed char *face1)
+{
+    const lce_params *p = ph->p;
+    const int n_z = ph->n_z;
+    const double c = ph->dz / p->d, G = p->Gamma, inv_tau = 1.0 / p->tau;
+    const double zd_dz = p->zeta * p->d / ph->dz, umd = p->U_minus_Delta;
+    double *Jl0 = ph->scratch, *Ja0 = Jl0 + n_z, *Jl1 = Ja0 + n_z, *Ja1 = Jl1 + n_z;
+    double *Jm = Ja1 + n_z;
+    for (int i = 0; i < ph->n_cs; i++) {
+        const double *n0 = ph->nc0 + (size_t)i * n_z;
+        double *n1 = ph->nc + (size_t)i * n_z, *H = ph->H + (size_t)i * n_z;
+        double *J = ph->J + (size_t)i * n_z;
+        if (!isfinite(Jsurf0[i]) || !isfinite(Jsurf1[i])) return LCE_ENAN;
+        int f0 = face0[i] > 0 ? 1 : -1, f1 = face1[i] > 0 ? 1 : -1;
+        /* trapezoid weights; at a flip of the lit face the triangles of the linear
+         * signed intensity (as in step_exact): w0 = w, w1 = 1 - w */
+        double w0 = 0.5, w1 = 0.5;
+        if (f0 != f1) {
+            double tot = Jsurf0[i] + Jsurf1[i];
+            double w = tot > 0.0 ? Jsurf0[i] / tot : 0.5;
+            w0 = 0.5 * w;
+            w1 = 0.5 * (1.0 - w);
+        }
+        beer_lambert(n_z, f0, Jsurf0[i], c, n0, Jl0, Ja0);
+        relax(n_z, G, inv_tau, dt, n0, Jl0, n1);                     /* predictor */
+        beer_lambert(n_z, f1, Jsurf1[i], c, n1, Jl1, Ja1);
+        for (int j = 0; j < n_z; j++) Jm[j] = w0 * Jl0[j] + w1 * Jl1[j];
+        relax(n_z, G, inv_tau, dt, n0, Jm, n1);                      /* corrector */
+        beer_lambert(n_z, f1, Jsurf1[i], c, n1, J, Ja1);             /* end state */
+        double chk = 0.0;
+        for (int j = 0; j < n_z; j++) {
+            H[j] = zd_dz * (w0 * Ja0[j] + w1 * Ja1[j]) + umd * 0.5 * (n0[j] + n1[j]) * inv_tau;
+            chk += n1[j] + H[j];
+        }
+        if (!isfinite(chk)) return LCE_ENAN;
+    }
+    return LCE_OK;
+}
+
+int lce_photo_step(lce_photo *ph, double dt, const double *Jsurf0, const signed char *face0,
+                   const double *Jsurf1, const signed char *face1)
+{
+    if (!(dt > 0.0) || !isfinite(dt)) return LCE_EARG;
+    return ph->p->decay ? step_decay(ph, dt, Jsurf0, face0, Jsurf1, face1)
+                        : step_exact(ph, dt, Jsurf0, face0, Jsurf1, face1);
+}
+
+void lce_photo_accept(lce_photo *ph)
+{
+    size_t n = (size_t)ph->n_cs * (size_t)ph->n_z;
+    memcpy(ph->nc0, ph->nc, n * sizeof(double));
+    if (!ph->p->decay) {
+        memcpy(ph->m0, ph->m, n * sizeof(double));
+        memcpy(ph->mtag0, ph->nc, n * sizeof(double));
+    }
+    /* decay = on keeps no cache: the stale tags make step_exact refresh it if needed. */
+}
+
+void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
+                      const double *T, double *eps_bar, double *kappa_s)
+{
+    const double h = p->h, dz = h / n_z;
+    const double cch = (p->effects == LCE_FX_THERMAL) ? 0.0 : p->C_ch;
+    const int thermal = (p->effects != LCE_FX_CHEMICAL) && T != NULL;
+    const double cth = thermal ? p->C_th : 0.0;
+    const double T0 = p->T_0;
+    for (int i = 0; i < n_cs; i++) {
+        const double *n = nc + (size_t)i * n_z;
+        const double *Ti = thermal ? T + (size_t)i * n_z : NULL;
+        double s0 = 0.0, s1 = 0.0;
+        for (int j = 0; j < n_z; j++) {
+            double eps = -cch * n[j] - (thermal ? cth * (Ti[j] - T0) : 0.0);   /* eq. (1) */
+            double z = -0.5 * h + (j + 0.5) * dz;
+            s0 += eps;
+            s1 -= z * eps;
+        }
+        eps_bar[i] = s0 / n_z;                       /* eq. (10): <eps_p> */
+        kappa_s[i] = 12.0 / (h * h) * s1 / n_z;      /* eq. (11): (A/I) <-z eps_p> */
+    }
+}
