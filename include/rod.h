@@ -13,36 +13,45 @@
 #include "linalg.h"
 #include "params.h"
 
+#define LCE_ROD_HIST 64         /* Newton residuals kept for the last step */
+
 typedef struct {
     int n_s;                    /* elements; nodes 0..n_s (node 0 clamped) */
     const lce_params *p;
     double *S;                  /* node reference coordinates [m] [n_s+1] */
     /* state at the end of the step being computed (after lce_rod_step) */
     double *x, *y, *theta;      /* nodes [m], [rad] */
-    double *vx, *vy, *omega;    /* nodal velocities (dynamic mode) */
-    double *ax, *ay, *alpha;    /* nodal accelerations (dynamic mode) */
-    double *fx, *fy;            /* internal force per element [N] */
+    double *vx, *vy, *omega;    /* nodal velocities [m/s], [rad/s] (0 when quasi-static) */
+    double *ax, *ay, *alpha;    /* nodal accelerations [m/s^2], [rad/s^2] (dynamic mode) */
+    double *fx, *fy;            /* internal force per element [N] (f of eq. 8) */
     double *stretch, *kappa;    /* per element: lambda [-], curvature [1/m] */
-    double *M;                  /* per element: bending moment [N m] */
+    double *M;                  /* per element: bending moment [N m], eq. (11) */
     double E_kin, E_el;         /* [J]; E_el from the spontaneous state; E_grav below */
     double E_grav;              /* potential of gravity [J] (0 without gravity) */
-    int newton_iters;           /* of the last lce_rod_step */
+    int newton_iters;           /* of the last lce_rod_step (all load sub-steps) */
     long newton_total;          /* over the run */
     double residual;            /* final scaled residual norm of the last step */
+    int load_substeps;          /* load increments the last step needed (1: none) */
+    int n_hist;                 /* residual norms of the last Newton solve: */
+    double res_hist[LCE_ROD_HIST]; /* res_hist[k] at iterate k (scaled, max norm) */
     void *priv;                 /* private: start-of-step state, band matrix, scratch */
 } lce_rod;
 
 /* Allocate for the mesh S[0..n_s] (S[0] = 0, S[n_s] = L, increasing).  The initial state
- * is at rest: straight, or the uniform-curvature arc of tip_angle0 (SCENES.md).
- * All memory is taken here.  NULL on failure. */
+ * is at rest: straight, or the uniform-curvature arc of tip_angle0 (SCENES.md; ignored
+ * for clamped-clamped, which starts straight).  All memory is taken here.  NULL on
+ * failure. */
 lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s);
 void lce_rod_free(lce_rod *r);
 
 /* Solve for the state at t + dt from the accepted state at t: equilibrium with the given
- * eps_bar, kappa_s (inertia = off; dt is then unused except as a hint), or one Newmark
- * step (inertia = on).  May be called many times for one step (staggered iteration);
+ * eps_bar, kappa_s (inertia = off; dt is then unused), or one Newmark step
+ * (inertia = on; dt [s]).  May be called many times for one step (staggered iteration);
  * each call restarts from the accepted state, using the last result as Newton's initial
- * guess.  LCE_OK, LCE_ENEWTON, LCE_ENAN or LCE_ELAPACK (state then unspecified until
+ * guess.  In dynamic mode the very first call also makes the initial accelerations and
+ * forces consistent with its eps_bar, kappa_s (release from rest).  Quasi-static calls
+ * that fail from the last iterate are retried with load increments from the accepted
+ * state.  LCE_OK, LCE_ENEWTON, LCE_ENAN or LCE_ELAPACK (state then unspecified until
  * the next call). */
 int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s);
 
@@ -51,5 +60,18 @@ void lce_rod_accept(lce_rod *r);
 
 /* Undo a failed step: the computed state is reset to the accepted one. */
 void lce_rod_reject(lce_rod *r);
+
+/* --- Access to the discrete equations (tests, diagnostics) ---------------------------
+ * The unknown vector u (scaled: lengths by L, forces by EI/L^2) holds per node i
+ * x_i, y_i, theta_i at 5i..5i+2 and per element e fx_e, fy_e at 5e+3, 5e+4. */
+int lce_rod_n_unknowns(const lce_rod *r);
+/* Copy the current iterate (after the last step) into u. */
+void lce_rod_get_unknowns(const lce_rod *r, double *u);
+/* Residual res[] of the step equations (dt > 0 and inertia = on: Newmark step from the
+ * accepted state; dt <= 0 or inertia = off: equilibrium) at u, and, if jac is not NULL
+ * (an lce_band of size lce_rod_n_unknowns with kl = ku = 5), their Jacobian.
+ * LCE_OK or LCE_ENAN. */
+int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s,
+                 const double *u, double *res, lce_band *jac);
 
 #endif

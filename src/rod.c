@@ -1,0 +1,797 @@
+/* rod.c -- planar extensible, unshearable Kirchhoff rod, eqs. (6)-(11) with the
+ * boundary conditions of Table 1: mixed finite elements from a discrete Lagrangian,
+ * Newton with an analytic Jacobian in LAPACK band storage, quasi-static or Newmark.
+ *
+ * Continuum (paper): r' = lambda t(theta), t = (cos theta, sin theta)      (6)
+ *   kappa = theta'                                                          (7)
+ *   f' = rho A r'' (+ gravity -rho A g e2, + damping -c rho A r')          (8)
+ *   M' + lambda (t x f).e3 = rho I theta''                                  (9)
+ *   N = f.t = EA (eps - eps_bar),  M = EI (kappa - kappa_s)                 (10), (11)
+ * with A = w h, I = w h^3/12, lambda = 1 + eps.
+ *
+ * Discretization.  Nodes i = 0..n (reference S_i, any spacing), elements e = [i, i+1]
+ * of length dS_e.  Unknowns: r_i = (x_i, y_i), theta_i per node, f_e = (fx_e, fy_e)
+ * per element.  theta is linear on an element, so kappa_e = (theta_{e+1} - theta_e)/dS_e
+ * (eq. 7) and the exact mean of t over the element is the chord vector
+ *   c_e = sinc(d) (cos tm, sin tm),  tm = (theta_e + theta_{e+1})/2,
+ *                                    d = (theta_{e+1} - theta_e)/2.
+ * Eq. (6) integrated over the element with constant stretch:
+ *   g_e = r_{e+1} - r_e - lambda_e dS_e c_e = 0,
+ *   lambda_e = 1 + eps_bar_e + (f_e . c_e)/EA           (eq. 10 with N_e = f_e . c_e)
+ * i.e. the stationarity conditions of the Hellinger-Reissner functional
+ *   Pi*(r, theta, f) = sum_e dS_e EI/2 (kappa_e - kappa_s_e)^2
+ *        + f_e . (r_{e+1} - r_e - (1 + eps_bar_e) dS_e c_e) - dS_e (f_e . c_e)^2/(2 EA)
+ *        + sum_i m_i g y_i.
+ * Its value at a solution is the elastic + gravity energy: E_el = sum_e dS_e [EA/2
+ * (eps_e - eps_bar_e)^2 + EI/2 (kappa_e - kappa_s_e)^2], zero in the spontaneous state.
+ * Equations (lumped masses m_i = rho A l_i, J_i = rho I l_i, l_i tributary length):
+ *   node translation (8):  m_i r''_i + c m_i r'_i + m_i g e2 + f_{i-1} - f_i = 0
+ *   node rotation    (9):  J_i theta''_i + M_{i-1} - M_i
+ *                           - sum_{e ni i} lambda_e dS_e f_e . dc_e/dtheta_i = 0
+ *   element          (6):  g_e = 0,
+ * M_e = EI (kappa_e - kappa_s_e) (11).  The static Jacobian is the (symmetric,
+ * indefinite) Hessian of Pi*.  Clamped dofs (Table 1: r(0) = 0, theta(0) = 0, and for
+ * clamped-clamped theta(L) = 0, r(L) = (L, 0)) have their equation replaced by an
+ * identity row; the free end (f(L) = 0, M(L) = 0) is natural: f_n and M_n do not exist.
+ * Damping (key `damping` = c [1/s]) is a viscous force -c rho A v per length on the
+ * translations only (no rotary damping); it removes energy at rate c sum m_i |v_i|^2.
+ *
+ * Exactness: with f = 0 (clamped-free, no gravity, quasi-static) the equations give
+ * kappa_e = kappa_s_e and r_{e+1} - r_e = (1 + eps_bar_e) dS_e c_e, the exact integral of
+ * (6) for piecewise-constant curvature: a uniform kappa_s gives the exact circular arc
+ * scaled by 1 + eps_bar, on any mesh, to round-off.
+ *
+ * Unknown ordering x0 y0 th0 fx0 fy0 x1 y1 th1 fx1 fy1 ... x_n y_n th_n (N = 5n + 3),
+ * equations in the same slots (node rows, then the element's two constraint rows):
+ * the rotation row of node i reaches th_{i-1} (offset -5) and th_{i+1} (offset +5), so
+ * the Jacobian is banded with kl = ku = 5.  Scaling: lengths by L, forces by EI/L^2,
+ * moments and energies by EI/L, time by T0 = sqrt(rho A L^4/EI); the only large number
+ * left is EA/(EI/L^2) = 12 L^2/h^2, which enters only as its inverse (compliance), so
+ * every Jacobian entry is O(1/dS) or smaller and dgbtrf's partial pivoting is safe.
+ *
+ * Time stepping (inertia = on): Newmark average acceleration (beta = 1/4, gamma = 1/2)
+ * on q = (r, theta):
+ *   q_{n+1} = q_n + dt v_n + dt^2/4 (a_n + a_{n+1}),  v_{n+1} = v_n + dt/2 (a_n + a_{n+1}),
+ * the equations above at t_{n+1} with the forces f_{n+1} (multipliers) at t_{n+1}.
+ * Newton Jacobian = Hessian of Pi* + (4/dt^2 + 2c/dt) diag(m, m, J).  The initial
+ * accelerations and forces are consistent: from rest, a_0 and f_0 solve the translation
+ * and rotation rows with N_e = f_e . c_e = EA (eps_e - eps_bar_e) (position level) and
+ * n_e . d^2 g_e/dt^2 = 0 (the shear part of the constraint at acceleration level).
+ * Quasi-static (inertia = off): the same equations without inertia and damping.
+ *
+ * Newton: start from the last iterate (a Newmark predictor on the first call of a
+ * step), backtracking line search on the scaled residual max-norm, stop when the scaled
+ * update is <= 1e-10 (quadratic convergence then leaves ~1e-20) or the residual is at
+ * round-off; quasi-static failures are retried with 2, 4, ... 64 load increments of
+ * (eps_bar, kappa_s) from the accepted state.
+ */
+#include "rod.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lce_error.h"
+
+#define KB 5              /* kl = ku */
+#define MAXIT 40          /* Newton iterations per solve */
+#define MAXLS 12          /* line-search halvings */
+#define TOL_DU 1e-10      /* scaled update */
+#define TOL_R 1e-14       /* scaled residual: already at round-off */
+#define MAXSUB 64         /* load increments (quasi-static) */
+
+typedef struct {
+    int n, N;
+    int clamp_end;        /* clamped-clamped */
+    int dyn;              /* inertia on */
+    double L, T0, Fs, Es; /* scales: [m], [s], force EI/L^2 [N], energy EI/L [J] */
+    double a;             /* EA/(EI/L^2) = 12 L^2/h^2 */
+    double g, c;          /* scaled gravity g T0^2/L and damping c T0 */
+    double *ds;           /* [n] scaled element lengths */
+    double *m, *Jr;       /* [n+1] scaled lumped masses */
+    double *u, *u_acc;    /* [N] current iterate and accepted state */
+    double *v, *acc;      /* [3(n+1)] nodal velocity / acceleration at n+1 (scaled) */
+    double *v_acc, *a_acc;/* [3(n+1)] accepted */
+    double *R, *du, *ut;  /* [N] scratch */
+    double *eb_acc, *ks_acc, *eb_cur, *ks_cur, *eb_sub, *ks_sub; /* [n] inputs */
+    double dt_cur;        /* scaled dt of the last call */
+    lce_band *J;
+    double *N_cur, *Q_cur, *N_acc, *Q_acc; /* [n] dynamic: axial force at n+1, shear */
+    int need_init;        /* dynamic: N_0 not yet computed from the first inputs */
+    int fresh;            /* next call starts a new step (predictor) */
+    int bad;              /* last call failed: restart from the accepted state */
+} rod_priv;
+
+/* ---- element geometry: chord c_e and its theta-derivatives -------------------------- */
+
+typedef struct {
+    double c[2];            /* c = sinc(d) t(tm) */
+    double ca[2], cb[2];    /* dc/dtheta_a, dc/dtheta_b */
+    double caa[2], cbb[2], cab[2];
+} chord;
+
+/* s = sin(d)/d and its first two derivatives; series below 0.1 (truncation < 1e-17). */
+static void sinc3(double d, double *s, double *s1, double *s2)
+{
+    if (fabs(d) < 0.1) {
+        double q = d * d;
+        *s = 1 + q * (-1.0 / 6 + q * (1.0 / 120 + q * (-1.0 / 5040 + q * (1.0 / 362880))));
+        *s1 = d * (-1.0 / 3 + q * (1.0 / 30 + q * (-1.0 / 840 + q * (1.0 / 45360
+                                                   - q * (1.0 / 3991680)))));
+        *s2 = -1.0 / 3 + q * (1.0 / 10 + q * (-1.0 / 168 + q * (1.0 / 6480 - q * (1.0 / 443520))));
+    } else {
+        double sn = sin(d), cs = cos(d);
+        *s = sn / d;
+        *s1 = (d * cs - sn) / (d * d);
+        *s2 = -*s - 2 * *s1 / d;
+    }
+}
+
+static void chord_eval(double ta, double tb, chord *k)
+{
+    double tm = 0.5 * (ta + tb), d = 0.5 * (tb - ta), s, s1, s2;
+    sinc3(d, &s, &s1, &s2);
+    double T[2] = {cos(tm), sin(tm)}, Nn[2] = {-T[1], T[0]};
+    for (int j = 0; j < 2; j++) {
+        k->c[j] = s * T[j];
+        k->ca[j] = 0.5 * (s * Nn[j] - s1 * T[j]);
+        k->cb[j] = 0.5 * (s * Nn[j] + s1 * T[j]);
+        k->caa[j] = 0.25 * (s2 - s) * T[j] - 0.5 * s1 * Nn[j];
+        k->cbb[j] = 0.25 * (s2 - s) * T[j] + 0.5 * s1 * Nn[j];
+        k->cab[j] = -0.25 * (s + s2) * T[j];
+    }
+}
+
+static inline double dot2(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1]; }
+
+/* ---- residual and Jacobian ---------------------------------------------------------- */
+
+static void clamp_row(rod_priv *P, lce_band *J, int row, double *R, double val)
+{
+    R[row] = val;
+    if (!J) return;
+    int j0 = row - KB < 0 ? 0 : row - KB, j1 = row + KB > P->N - 1 ? P->N - 1 : row + KB;
+    for (int j = j0; j <= j1; j++) *lce_band_ref(J, row, j) = 0.0;
+    *lce_band_ref(J, row, row) = 1.0;
+}
+
+/* Residual R (and Jacobian J if not NULL) of the equilibrium equations at u (scaled).
+ * Returns the scaled max-norm of R in *rn (translation and rotation rows divided by
+ * their force / moment magnitudes), LCE_OK or LCE_ENAN. */
+static int assemble(rod_priv *P, const double *u, const double *eb, const double *ks,
+                    double *R, lce_band *J, double *rn)
+{
+    const int n = P->n;
+    const double ia = 1.0 / P->a, L = P->L;
+    double fmax = 0.0, mmax = 0.0;
+    if (J) lce_band_zero(J);
+    memset(R, 0, (size_t)P->N * sizeof *R);
+    for (int i = 0; i <= n; i++) R[5 * i + 1] += P->m[i] * P->g;   /* gravity */
+    for (int e = 0; e < n; e++) {
+        const int ia_ = 5 * e, ib = 5 * e + 5;   /* node slots */
+        const int ta = ia_ + 2, tb = ib + 2, fr = ia_ + 3;
+        const double ds = P->ds[e];
+        const double f[2] = {u[fr], u[fr + 1]};
+        chord k;
+        chord_eval(u[ta], u[tb], &k);
+        const double fc = dot2(f, k.c), fca = dot2(f, k.ca), fcb = dot2(f, k.cb);
+        const double lam = 1.0 + eb[e] + fc * ia;
+        const double Mt = (u[tb] - u[ta]) / ds - ks[e] * L;   /* M_e / (EI/L), eq. (11) */
+        if (fabs(f[0]) > fmax) fmax = fabs(f[0]);
+        if (fabs(f[1]) > fmax) fmax = fabs(f[1]);
+        if (fabs(Mt) + fabs(u[tb] - u[ta]) / ds > mmax) mmax = fabs(Mt) + fabs(u[tb] - u[ta]) / ds;
+        /* translation rows (8): f_{i-1} - f_i */
+        for (int d = 0; d < 2; d++) {
+            R[ia_ + d] -= f[d];
+            R[ib + d] += f[d];
+        }
+        /* rotation rows (9) */
+        R[ta] += -Mt - ds * lam * fca;
+        R[tb] += Mt - ds * lam * fcb;
+        /* constraint rows (6) */
+        for (int d = 0; d < 2; d++) R[fr + d] = u[ib + d] - u[ia_ + d] - lam * ds * k.c[d];
+        if (!J) continue;
+        for (int d = 0; d < 2; d++) {
+            lce_band_add(J, ia_ + d, fr + d, -1.0);
+            lce_band_add(J, ib + d, fr + d, 1.0);
+            lce_band_add(J, fr + d, ia_ + d, -1.0);
+            lce_band_add(J, fr + d, ib + d, 1.0);
+        }
+        const double kb = 1.0 / ds;
+        lce_band_add(J, ta, ta, kb - ds * (lam * dot2(f, k.caa) + fca * fca * ia));
+        lce_band_add(J, tb, tb, kb - ds * (lam * dot2(f, k.cbb) + fcb * fcb * ia));
+        double x = -kb - ds * (lam * dot2(f, k.cab) + fca * fcb * ia);
+        lce_band_add(J, ta, tb, x);
+        lce_band_add(J, tb, ta, x);
+        for (int d = 0; d < 2; d++) {
+            double xa = -ds * (lam * k.ca[d] + fca * k.c[d] * ia);
+            double xb = -ds * (lam * k.cb[d] + fcb * k.c[d] * ia);
+            lce_band_add(J, ta, fr + d, xa);
+            lce_band_add(J, fr + d, ta, xa);
+            lce_band_add(J, tb, fr + d, xb);
+            lce_band_add(J, fr + d, tb, xb);
+            for (int d2 = 0; d2 < 2; d2++)
+                lce_band_add(J, fr + d, fr + d2, -ds * k.c[d] * k.c[d2] * ia);
+        }
+    }
+    /* Table 1: clamp at S = 0, and at S = L for clamped-clamped */
+    for (int d = 0; d < 3; d++) clamp_row(P, J, d, R, u[d]);
+    if (P->clamp_end) {
+        const int b = 5 * n;
+        clamp_row(P, J, b, R, u[b] - 1.0);
+        clamp_row(P, J, b + 1, R, u[b + 1]);
+        clamp_row(P, J, b + 2, R, u[b + 2]);
+    }
+    double wf = 1.0 + fmax, wm = 1.0 + fmax + mmax, r = 0.0;
+    int finite = 1;
+    for (int i = 0; i <= n; i++) {
+        for (int d = 0; d < 5 && 5 * i + d < P->N; d++) {
+            double w = d < 2 ? wf : d == 2 ? wm : 1.0, v = fabs(R[5 * i + d]) / w;
+            if (!(v <= 1e300)) finite = 0;
+            if (v > r) r = v;
+        }
+    }
+    *rn = r;
+    return finite ? LCE_OK : LCE_ENAN;
+}
+
+/* ---- energy-conserving Newmark step (inertia = on) ----------------------------------- */
+
+/* h = 1/sinc and its first two derivatives. */
+static void hinv(double d, double *h, double *h1, double *h2)
+{
+    double s, s1, s2;
+    sinc3(d, &s, &s1, &s2);
+    *h = 1.0 / s;
+    *h1 = -s1 / (s * s);
+    *h2 = -s2 / (s * s) + 2.0 * s1 * s1 / (s * s * s);
+}
+
+/* Divided difference H = (h(d1) - h(d0))/(d1 - d0) = int_0^1 h'(d0 + tau (d1 - d0)) dtau
+ * by 4-point Gauss (error ~ |d1 - d0|^8, no cancellation) and dH/dd1. */
+static void hdiv(double d0, double d1, double *H, double *H1)
+{
+    static const double X[4] = {0.0694318442029737, 0.3300094782075719,
+                                0.6699905217924281, 0.9305681557970263};
+    static const double W[4] = {0.1739274225687269, 0.3260725774312731,
+                                0.3260725774312731, 0.1739274225687269};
+    double a = 0.0, b = 0.0;
+    for (int k = 0; k < 4; k++) {
+        double h, h1, h2;
+        hinv(d0 + X[k] * (d1 - d0), &h, &h1, &h2);
+        a += W[k] * h1;
+        b += W[k] * X[k] * h2;
+    }
+    *H = a;
+    *H1 = b;
+}
+
+static inline void rot90(const double *a, double *b) { b[0] = -a[1]; b[1] = a[0]; }
+
+/* Residual and Jacobian of one energy-conserving Newmark step (see the file header):
+ *   (2/dt^2) m (q - q_n - dt v_n) + c m (q - q_n)/dt + m g e2 + dPi_b/dq(q_mid)
+ *     + sum_e dS_e [Nm_e DD1_e + Q_e DD2_e] = 0,
+ *   D1_e(q) - 1 - eps_bar_e - (2 Nm_e - N_n,e)/EA = 0,   D2_e(q) = 0,
+ * with D1 + i D2 = (r_{e+1} - r_e) . (t, n)(tm) / (dS sinc(d)) (axial and shear strain
+ * measures), DD the discrete gradients (D(q_{n+1}) - D(q_n) = DD . (q_{n+1} - q_n)
+ * exactly), Nm the mean axial force and Q the shear multiplier.  The unknown slots of an
+ * element hold the mean internal force fm = Nm u1 + Q u2 (global components), so the
+ * translation rows stay -fm, +fm and the band stays kl = ku = 5. */
+static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb,
+                       const double *ks, double *R, lce_band *J, double *rn)
+{
+    const int n = P->n;
+    const double ia = 1.0 / P->a, L = P->L, c2 = 2.0 / (dt * dt);
+    const double *u0 = P->u_acc;
+    double fmax = 0.0, mmax = 0.0;
+    if (J) lce_band_zero(J);
+    memset(R, 0, (size_t)P->N * sizeof *R);
+    for (int i = 0; i <= n; i++)
+        for (int d = 0; d < 3; d++) {
+            int row = 5 * i + d;
+            double mass = d < 2 ? P->m[i] : P->Jr[i], cd = d < 2 ? P->c : 0.0;
+            double dq = u[row] - u0[row];
+            R[row] += mass * (c2 * (dq - dt * P->v_acc[3 * i + d]) + cd * dq / dt);
+            if (d == 1) R[row] += mass * P->g;
+            if (J) lce_band_add(J, row, row, mass * (c2 + cd / dt));
+        }
+    for (int e = 0; e < n; e++) {
+        const int ra = 5 * e, rb = ra + 5, ta = ra + 2, tb = rb + 2, fr = ra + 3;
+        const double ds = P->ds[e];
+        const double f[2] = {u[fr], u[fr + 1]};
+        /* old and new element angles */
+        const double m0 = 0.5 * (u0[ta] + u0[tb]), d0 = 0.5 * (u0[tb] - u0[ta]);
+        const double m1 = 0.5 * (u[ta] + u[tb]), d1 = 0.5 * (u[tb] - u[ta]);
+        double h0, h0p, h0pp, h1, h1p, h1pp;
+        hinv(d0, &h0, &h0p, &h0pp);
+        hinv(d1, &h1, &h1p, &h1pp);
+        const double t0[2] = {cos(m0), sin(m0)}, t1[2] = {cos(m1), sin(m1)};
+        double n0[2], n1[2];
+        rot90(t0, n0);
+        rot90(t1, n1);
+        chord k1;
+        chord_eval(u[ta], u[tb], &k1);
+        const double c0[2] = {t0[0] / h0, t0[1] / h0};
+        /* w1 = h t, w2 = h n at n+1, their theta-derivatives (k = a, b) */
+        double w1[2], w2[2], w1k[2][2], w2k[2][2];
+        for (int j = 0; j < 2; j++) {
+            w1[j] = h1 * t1[j];
+            w1k[0][j] = 0.5 * (h1 * n1[j] - h1p * t1[j]);
+            w1k[1][j] = 0.5 * (h1 * n1[j] + h1p * t1[j]);
+        }
+        rot90(w1, w2);
+        rot90(w1k[0], w2k[0]);
+        rot90(w1k[1], w2k[1]);
+        /* mean w1, u1 = wb/|wb|^2, u2 = R90 u1; Nm = f.u1, Q = f.u2 */
+        double wb[2] = {0.5 * (h0 * t0[0] + w1[0]), 0.5 * (h0 * t0[1] + w1[1])};
+        double W2 = dot2(wb, wb), u1[2] = {wb[0] / W2, wb[1] / W2}, u2[2];
+        rot90(u1, u2);
+        double u1k[2][2], u2k[2][2];
+        for (int k = 0; k < 2; k++) {
+            double pw = 0.5 * dot2(wb, w1k[k]);
+            for (int j = 0; j < 2; j++)
+                u1k[k][j] = 0.5 * w1k[k][j] / W2 - 2.0 * wb[j] * pw / (W2 * W2);
+            rot90(u1k[k], u2k[k]);
+        }
+        const double Nm = dot2(f, u1), Q = dot2(f, u2);
+        const double Nmk[2] = {dot2(f, u1k[0]), dot2(f, u1k[1])};
+        const double Qk[2] = {dot2(f, u2k[0]), dot2(f, u2k[1])};
+        const double Nn = P->N_acc[e];
+        const double lam0 = 1.0 + P->eb_acc[e] + Nn * ia, lam1 = 1.0 + eb[e] + (2 * Nm - Nn) * ia;
+        /* dbar = mean of r_{e+1} - r_e on the constraint manifold */
+        double db[2], dbk[2][2], dbN[2];
+        for (int j = 0; j < 2; j++) {
+            db[j] = 0.5 * ds * (lam0 * c0[j] + lam1 * k1.c[j]);
+            dbN[j] = ds * k1.c[j] * ia;   /* d dbar / d Nm */
+            dbk[0][j] = 0.5 * ds * lam1 * k1.ca[j] + dbN[j] * Nmk[0];
+            dbk[1][j] = 0.5 * ds * lam1 * k1.cb[j] + dbN[j] * Nmk[1];
+        }
+        /* discrete gradient of w: What_jk = (-/+ P_j + Q_j)/2 */
+        double H, H1;
+        hdiv(d0, d1, &H, &H1);
+        const double phi = 0.5 * (m1 - m0);
+        double sg, sg1, sg2;
+        sinc3(phi, &sg, &sg1, &sg2);
+        const double mm = 0.5 * (m0 + m1), tm[2] = {cos(mm), sin(mm)};
+        double nm[2];
+        rot90(tm, nm);
+        const double hb = 0.5 * (h0 + h1);
+        double tb_[2] = {0.5 * (t0[0] + t1[0]), 0.5 * (t0[1] + t1[1])}, nb[2];
+        rot90(tb_, nb);
+        double Pj[2][2], Qj[2][2], dPm[2][2], dPd[2][2], dQm[2][2], dQd[2][2];
+        for (int j = 0; j < 2; j++) {
+            Pj[0][j] = H * tb_[j];
+            Qj[0][j] = hb * sg * nm[j];
+            Pj[1][j] = H * nb[j];
+            Qj[1][j] = -hb * sg * tm[j];
+            dPm[0][j] = 0.5 * H * n1[j];
+            dPd[0][j] = H1 * tb_[j];
+            dQm[0][j] = 0.5 * hb * (sg1 * nm[j] - sg * tm[j]);
+            dQd[0][j] = 0.5 * h1p * sg * nm[j];
+            dPm[1][j] = -0.5 * H * t1[j];
+            dPd[1][j] = H1 * nb[j];
+            dQm[1][j] = -0.5 * hb * (sg1 * tm[j] + sg * nm[j]);
+            dQd[1][j] = -0.5 * h1p * sg * tm[j];
+        }
+        /* What[j][k], and d What[j][k] / d theta_l */
+        double Wh[2][2][2], dWh[2][2][2][2];
+        for (int j = 0; j < 2; j++)
+            for (int k = 0; k < 2; k++) {
+                double sk = k ? 1.0 : -1.0;
+                for (int x = 0; x < 2; x++) {
+                    Wh[j][k][x] = 0.5 * (sk * Pj[j][x] + Qj[j][x]);
+                    for (int l = 0; l < 2; l++) {
+                        double sl = l ? 1.0 : -1.0;
+                        double dP = 0.5 * dPm[j][x] + 0.5 * sl * dPd[j][x];
+                        double dQ = 0.5 * dQm[j][x] + 0.5 * sl * dQd[j][x];
+                        dWh[j][k][l][x] = 0.5 * (sk * dP + dQ);
+                    }
+                }
+            }
+        /* bending (11) at the midpoint: Pi_b quadratic, its midpoint gradient is exact */
+        const double Mt = 0.5 * (u[tb] - u[ta] + u0[tb] - u0[ta]) / ds - ks[e] * L;
+        if (fabs(f[0]) > fmax) fmax = fabs(f[0]);
+        if (fabs(f[1]) > fmax) fmax = fabs(f[1]);
+        if (fabs(Mt) + fabs(u[tb] - u[ta]) / ds > mmax) mmax = fabs(Mt) + fabs(u[tb] - u[ta]) / ds;
+        for (int d = 0; d < 2; d++) {
+            R[ra + d] -= f[d];
+            R[rb + d] += f[d];
+        }
+        const int th[2] = {ta, tb};
+        double G[2];
+        for (int k = 0; k < 2; k++) {
+            double a1 = dot2(db, Wh[0][k]), a2 = dot2(db, Wh[1][k]);
+            G[k] = Nm * a1 + Q * a2;
+        }
+        R[ta] += -Mt + G[0];
+        R[tb] += Mt + G[1];
+        const double dr[2] = {u[rb] - u[ra], u[rb + 1] - u[ra + 1]};
+        R[fr] = dot2(dr, w1) / ds - 1.0 - eb[e] - (2 * Nm - Nn) * ia;
+        R[fr + 1] = dot2(dr, w2) / ds;
+        if (!J) continue;
+        for (int d = 0; d < 2; d++) {
+            lce_band_add(J, ra + d, fr + d, -1.0);
+            lce_band_add(J, rb + d, fr + d, 1.0);
+            lce_band_add(J, fr, ra + d, -w1[d] / ds);
+            lce_band_add(J, fr, rb + d, w1[d] / ds);
+            lce_band_add(J, fr + 1, ra + d, -w2[d] / ds);
+            lce_band_add(J, fr + 1, rb + d, w2[d] / ds);
+            lce_band_add(J, fr, fr + d, -2.0 * ia * u1[d]);
+        }
+        const double kb = 0.5 / ds;
+        lce_band_add(J, ta, ta, kb);
+        lce_band_add(J, tb, tb, kb);
+        lce_band_add(J, ta, tb, -kb);
+        lce_band_add(J, tb, ta, -kb);
+        for (int k = 0; k < 2; k++) {
+            double a1 = dot2(db, Wh[0][k]), a2 = dot2(db, Wh[1][k]);
+            for (int l = 0; l < 2; l++) {
+                double v = Nmk[l] * a1 + Qk[l] * a2
+                           + Nm * (dot2(dbk[l], Wh[0][k]) + dot2(db, dWh[0][k][l]))
+                           + Q * (dot2(dbk[l], Wh[1][k]) + dot2(db, dWh[1][k][l]));
+                lce_band_add(J, th[k], th[l], v);
+            }
+            double cw = Nm * dot2(dbN, Wh[0][k]) + Q * dot2(dbN, Wh[1][k]);
+            for (int d = 0; d < 2; d++)
+                lce_band_add(J, th[k], fr + d, u1[d] * (a1 + cw) + u2[d] * a2);
+            lce_band_add(J, fr, th[k], dot2(dr, w1k[k]) / ds - 2.0 * ia * Nmk[k]);
+            lce_band_add(J, fr + 1, th[k], dot2(dr, w2k[k]) / ds);
+        }
+    }
+    for (int d = 0; d < 3; d++) clamp_row(P, J, d, R, u[d]);
+    if (P->clamp_end) {
+        const int b = 5 * n;
+        clamp_row(P, J, b, R, u[b] - 1.0);
+        clamp_row(P, J, b + 1, R, u[b + 1]);
+        clamp_row(P, J, b + 2, R, u[b + 2]);
+    }
+    double wf = 1.0 + fmax, wm = 1.0 + fmax + mmax, r = 0.0;
+    int finite = 1;
+    for (int i = 0; i < P->N; i++) {
+        int d = i % 5;
+        double w = d < 2 ? wf : d == 2 ? wm : 1.0, v = fabs(R[i]) / w;
+        if (!(v <= 1e300)) finite = 0;
+        if (v > r) r = v;
+    }
+    *rn = r;
+    return finite ? LCE_OK : LCE_ENAN;
+}
+
+/* Axial strain measure D1 - 1 of element e at state u (for N_n = EA (D1 - 1 - eps_bar)). */
+static double axial_strain(const rod_priv *P, const double *u, int e)
+{
+    chord k;
+    chord_eval(u[5 * e + 2], u[5 * e + 7], &k);
+    double dr[2] = {u[5 * e + 5] - u[5 * e], u[5 * e + 6] - u[5 * e + 1]};
+    return dot2(dr, k.c) / (P->ds[e] * dot2(k.c, k.c)) - 1.0;
+}
+
+static int evaluate(rod_priv *P, const double *u, int dyn, double dt, const double *eb,
+                    const double *ks, double *R, lce_band *J, double *rn)
+{
+    return dyn ? assemble_ec(P, u, dt, eb, ks, R, J, rn) : assemble(P, u, eb, ks, R, J, rn);
+}
+
+/* Scaled max-norm of an update: positions and angles absolute, forces relative. */
+static double du_norm(const rod_priv *P, const double *du, const double *u)
+{
+    double fmax = 0.0, r = 0.0;
+    for (int e = 0; e < P->n; e++) {
+        if (fabs(u[5 * e + 3]) > fmax) fmax = fabs(u[5 * e + 3]);
+        if (fabs(u[5 * e + 4]) > fmax) fmax = fabs(u[5 * e + 4]);
+    }
+    for (int i = 0; i < P->N; i++) {
+        int d = i % 5;
+        double v = fabs(du[i]) / (d < 3 ? 1.0 : 1.0 + fmax);
+        if (v > r) r = v;
+    }
+    return r;
+}
+
+/* Newton from P->u.  Counts factorizations in *iters, records residuals in r. */
+static int newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
+                  const double *ks, int *iters)
+{
+    double rn, rt;
+    int rc = evaluate(P, P->u, dyn, dt, eb, ks, P->R, P->J, &rn);
+    r->n_hist = 0;
+    if (rc) return rc;
+    r->res_hist[r->n_hist++] = rn;
+    for (int it = 0; it < MAXIT; it++) {
+        r->residual = rn;
+        if (rn <= TOL_R) return LCE_OK;
+        if (lce_band_factor(P->J) != 0) return LCE_ELAPACK;
+        (*iters)++;
+        for (int i = 0; i < P->N; i++) P->du[i] = -P->R[i];
+        if (lce_band_solve(P->J, P->du, 1, P->N) != 0) return LCE_ELAPACK;
+        double dn = du_norm(P, P->du, P->u), alpha = 1.0;
+        int ok = 0;
+        for (int ls = 0; ls <= MAXLS; ls++) {
+            for (int i = 0; i < P->N; i++) P->ut[i] = P->u[i] + alpha * P->du[i];
+            rc = evaluate(P, P->ut, dyn, dt, eb, ks, P->R, P->J, &rt);
+            if (rc == LCE_OK && (rt <= (1.0 - 1e-4 * alpha) * rn || rt <= TOL_R ||
+                                 alpha * dn <= TOL_DU)) {
+                ok = 1;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if (!ok) return rc ? rc : LCE_ENEWTON;
+        double *t = P->u;
+        P->u = P->ut;
+        P->ut = t;
+        rn = rt;
+        if (r->n_hist < LCE_ROD_HIST) r->res_hist[r->n_hist++] = rn;
+        if (alpha * dn <= TOL_DU) {
+            r->residual = rn;
+            return LCE_OK;
+        }
+    }
+    r->residual = rn;
+    return LCE_ENEWTON;
+}
+
+/* ---- output ------------------------------------------------------------------------- */
+
+static void publish(lce_rod *r, rod_priv *P, const double *eb, const double *ks)
+{
+    const int n = P->n;
+    const double L = P->L, T0 = P->T0;
+    const double *u = P->u;
+    double ek = 0.0, ee = 0.0, eg = 0.0;
+    for (int i = 0; i <= n; i++) {
+        r->x[i] = u[5 * i] * L;
+        r->y[i] = u[5 * i + 1] * L;
+        r->theta[i] = u[5 * i + 2];
+        const double *v = P->v + 3 * i, *a = P->acc + 3 * i;
+        r->vx[i] = v[0] * L / T0;
+        r->vy[i] = v[1] * L / T0;
+        r->omega[i] = v[2] / T0;
+        r->ax[i] = a[0] * L / (T0 * T0);
+        r->ay[i] = a[1] * L / (T0 * T0);
+        r->alpha[i] = a[2] / (T0 * T0);
+        ek += 0.5 * (P->m[i] * (v[0] * v[0] + v[1] * v[1]) + P->Jr[i] * v[2] * v[2]);
+        eg += P->m[i] * P->g * u[5 * i + 1];
+    }
+    for (int e = 0; e < n; e++) {
+        const double *f = u + 5 * e + 3, ds = P->ds[e];
+        chord k;
+        chord_eval(u[5 * e + 2], u[5 * e + 7], &k);
+        double kap = (u[5 * e + 7] - u[5 * e + 2]) / ds, Mt = kap - ks[e] * L;
+        double fc = dot2(f, k.c), fe[2] = {f[0], f[1]};
+        if (P->dyn) {   /* force at t_{n+1}: (N c + Q c_perp)/|c|^2 */
+            double cc = dot2(k.c, k.c);
+            fc = P->N_cur[e];
+            fe[0] = (fc * k.c[0] - P->Q_cur[e] * k.c[1]) / cc;
+            fe[1] = (fc * k.c[1] + P->Q_cur[e] * k.c[0]) / cc;
+        }
+        r->fx[e] = fe[0] * P->Fs;
+        r->fy[e] = fe[1] * P->Fs;
+        r->stretch[e] = 1.0 + eb[e] + fc / P->a;
+        r->kappa[e] = kap / L;
+        r->M[e] = Mt * P->Es;
+        ee += ds * (0.5 * Mt * Mt + 0.5 * fc * fc / P->a);
+    }
+    r->E_kin = ek * P->Es;
+    r->E_el = ee * P->Es;
+    r->E_grav = eg * P->Es;
+}
+
+
+/* ---- life cycle --------------------------------------------------------------------- */
+
+lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
+{
+    if (!p || !S || n_s < 1) return NULL;
+    for (int i = 0; i < n_s; i++) if (!(S[i + 1] > S[i])) return NULL;
+    if (!(p->L > 0 && p->h > 0 && p->w > 0 && p->E > 0 && p->rho > 0)) return NULL;
+    lce_rod *r = calloc(1, sizeof *r);
+    rod_priv *P = calloc(1, sizeof *P);
+    if (!r || !P) { free(r); free(P); return NULL; }
+    r->priv = P;
+    r->p = p;
+    r->n_s = n_s;
+    const int n = n_s, N = 5 * n + 3, nn = n + 1;
+    P->n = n;
+    P->N = N;
+    double **nodal[] = {&r->S, &r->x, &r->y, &r->theta, &r->vx, &r->vy, &r->omega,
+                        &r->ax, &r->ay, &r->alpha, &P->m, &P->Jr};
+    double **elem[] = {&r->fx, &r->fy, &r->stretch, &r->kappa, &r->M, &P->ds, &P->eb_acc,
+                       &P->ks_acc, &P->eb_cur, &P->ks_cur, &P->eb_sub, &P->ks_sub,
+                       &P->N_cur, &P->Q_cur, &P->N_acc, &P->Q_acc};
+    double **full[] = {&P->u, &P->u_acc, &P->R, &P->du, &P->ut};
+    double **node3[] = {&P->v, &P->acc, &P->v_acc, &P->a_acc};
+    int fail = 0;
+    for (size_t k = 0; k < sizeof nodal / sizeof *nodal; k++)
+        fail |= !(*nodal[k] = calloc((size_t)nn, sizeof(double)));
+    for (size_t k = 0; k < sizeof elem / sizeof *elem; k++)
+        fail |= !(*elem[k] = calloc((size_t)n, sizeof(double)));
+    for (size_t k = 0; k < sizeof full / sizeof *full; k++)
+        fail |= !(*full[k] = calloc((size_t)N, sizeof(double)));
+    for (size_t k = 0; k < sizeof node3 / sizeof *node3; k++)
+        fail |= !(*node3[k] = calloc((size_t)(3 * nn), sizeof(double)));
+    P->J = lce_band_alloc(N, KB, KB);
+    if (fail || !P->J) { lce_rod_free(r); return NULL; }
+
+    const double L = p->L, A = lce_area(p), I = lce_inertia(p), EI = p->E * I;
+    P->L = L;
+    P->T0 = sqrt(p->rho * A * L * L * L * L / EI);
+    P->Fs = EI / (L * L);
+    P->Es = EI / L;
+    P->a = p->E * A / P->Fs;
+    P->g = p->gravity * P->T0 * P->T0 / L;
+    P->c = p->damping * P->T0;
+    P->clamp_end = p->bc == LCE_BC_CLAMPED_CLAMPED;
+    P->dyn = p->inertia != 0;
+    memcpy(r->S, S, (size_t)nn * sizeof *S);
+    for (int e = 0; e < n; e++) {
+        P->ds[e] = (S[e + 1] - S[e]) / L;
+        P->m[e] += 0.5 * P->ds[e];
+        P->m[e + 1] += 0.5 * P->ds[e];
+    }
+    for (int i = 0; i <= n; i++) P->Jr[i] = P->m[i] * I / (A * L * L);
+    /* initial state: arc of end angle tip_angle0 (straight for clamped-clamped) */
+    double k0 = P->clamp_end ? 0.0 : p->tip_angle0;  /* scaled curvature kappa0 L */
+    for (int i = 0; i <= n; i++) {
+        double s = (S[i] - S[0]) / L, th = k0 * s;
+        P->u_acc[5 * i + 2] = th;
+        if (fabs(k0) < 1e-8) {
+            P->u_acc[5 * i] = s - k0 * k0 * s * s * s / 6;
+            P->u_acc[5 * i + 1] = k0 * s * s / 2;
+        } else {
+            P->u_acc[5 * i] = sin(th) / k0;
+            P->u_acc[5 * i + 1] = (1 - cos(th)) / k0;
+        }
+    }
+    for (int e = 0; e < n; e++) P->ks_acc[e] = k0 / L;
+    memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
+    memcpy(P->eb_cur, P->eb_acc, (size_t)n * sizeof(double));
+    memcpy(P->ks_cur, P->ks_acc, (size_t)n * sizeof(double));
+    P->need_init = P->dyn;
+    P->fresh = 1;
+    publish(r, P, P->eb_acc, P->ks_acc);
+    r->load_substeps = 1;
+    return r;
+}
+
+void lce_rod_free(lce_rod *r)
+{
+    if (!r) return;
+    rod_priv *P = r->priv;
+    double *all[] = {r->S, r->x, r->y, r->theta, r->vx, r->vy, r->omega, r->ax, r->ay,
+                     r->alpha, r->fx, r->fy, r->stretch, r->kappa, r->M};
+    for (size_t k = 0; k < sizeof all / sizeof *all; k++) free(all[k]);
+    if (P) {
+        double *pa[] = {P->ds, P->m, P->Jr, P->u, P->u_acc, P->v, P->acc, P->v_acc,
+                        P->a_acc, P->R, P->du, P->ut, P->eb_acc, P->ks_acc, P->eb_cur,
+                        P->ks_cur, P->eb_sub, P->ks_sub, P->N_cur, P->Q_cur, P->N_acc,
+                        P->Q_acc};
+        for (size_t k = 0; k < sizeof pa / sizeof *pa; k++) free(pa[k]);
+        lce_band_free(P->J);
+        free(P);
+    }
+    free(r);
+}
+
+/* Velocities, mean accelerations and forces at n+1 from the converged step. */
+static void finish_dynamic(rod_priv *P, double dt, const double *eb)
+{
+    for (int i = 0; i <= P->n; i++)
+        for (int d = 0; d < 3; d++) {
+            int j = 3 * i + d;
+            P->v[j] = 2.0 * (P->u[5 * i + d] - P->u_acc[5 * i + d]) / dt - P->v_acc[j];
+            P->acc[j] = (P->v[j] - P->v_acc[j]) / dt;
+        }
+    for (int e = 0; e < P->n; e++) {
+        P->N_cur[e] = P->a * (axial_strain(P, P->u, e) - eb[e]);
+        /* shear multiplier Q = fm . u2 with u2 from the mean frame (as in assemble_ec) */
+        const double *u0 = P->u_acc, *u = P->u;
+        double h0, h1, x, y;
+        hinv(0.5 * (u0[5 * e + 7] - u0[5 * e + 2]), &h0, &x, &y);
+        hinv(0.5 * (u[5 * e + 7] - u[5 * e + 2]), &h1, &x, &y);
+        double m0 = 0.5 * (u0[5 * e + 2] + u0[5 * e + 7]), m1 = 0.5 * (u[5 * e + 2] + u[5 * e + 7]);
+        double wb[2] = {0.5 * (h0 * cos(m0) + h1 * cos(m1)), 0.5 * (h0 * sin(m0) + h1 * sin(m1))};
+        double W2 = dot2(wb, wb);
+        P->Q_cur[e] = (-u[5 * e + 3] * wb[1] + u[5 * e + 4] * wb[0]) / W2;
+    }
+}
+
+int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s)
+{
+    rod_priv *P = r->priv;
+    const int n = P->n, N = P->N, dyn = P->dyn;
+    int rc, iters = 0;
+    const double dts = dt / P->T0;
+    if (dyn && !(dts > 0)) return LCE_EARG;  /* before any state change */
+    memcpy(P->eb_cur, eps_bar, (size_t)n * sizeof *eps_bar);
+    memcpy(P->ks_cur, kappa_s, (size_t)n * sizeof *kappa_s);
+    if (P->need_init) {   /* N_0 = EA (eps - eps_bar) of the initial shape, eq. (10) */
+        for (int e = 0; e < n; e++) {
+            P->eb_acc[e] = eps_bar[e];
+            P->ks_acc[e] = kappa_s[e];
+            P->N_acc[e] = P->a * (axial_strain(P, P->u_acc, e) - eps_bar[e]);
+            P->Q_acc[e] = 0.0;
+        }
+        P->need_init = 0;
+        P->fresh = 1;
+    }
+    if (P->bad || P->fresh) {
+        memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
+        if (dyn)  /* predictor q_n + dt v_n (a_n rings in the stiff modes: left out) */
+            for (int i = 0; i <= n; i++)
+                for (int d = 0; d < 3; d++) P->u[5 * i + d] += dts * P->v_acc[3 * i + d];
+    }
+    P->dt_cur = dts;
+    P->fresh = 0;
+    r->load_substeps = 1;
+    rc = newton(r, P, dyn, dts, eps_bar, kappa_s, &iters);
+    if (rc != LCE_OK && !dyn) {
+        /* load stepping from the accepted (equilibrium) state */
+        for (int nsub = 2; nsub <= MAXSUB && rc != LCE_OK; nsub *= 2) {
+            memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
+            rc = LCE_OK;
+            for (int j = 1; j <= nsub && rc == LCE_OK; j++) {
+                double s = (double)j / nsub;
+                for (int e = 0; e < n; e++) {
+                    P->eb_sub[e] = P->eb_acc[e] + s * (eps_bar[e] - P->eb_acc[e]);
+                    P->ks_sub[e] = P->ks_acc[e] + s * (kappa_s[e] - P->ks_acc[e]);
+                }
+                rc = newton(r, P, 0, dts, j == nsub ? eps_bar : P->eb_sub,
+                            j == nsub ? kappa_s : P->ks_sub, &iters);
+            }
+            r->load_substeps = nsub;
+        }
+    }
+    r->newton_iters = iters;
+    r->newton_total += iters;
+    P->bad = rc != LCE_OK;
+    if (rc) return rc;
+    if (dyn) finish_dynamic(P, dts, eps_bar);
+    publish(r, P, eps_bar, kappa_s);
+    return LCE_OK;
+}
+
+void lce_rod_accept(lce_rod *r)
+{
+    rod_priv *P = r->priv;
+    memcpy(P->u_acc, P->u, (size_t)P->N * sizeof *P->u);
+    memcpy(P->v_acc, P->v, (size_t)(3 * (P->n + 1)) * sizeof *P->v);
+    memcpy(P->a_acc, P->acc, (size_t)(3 * (P->n + 1)) * sizeof *P->acc);
+    memcpy(P->eb_acc, P->eb_cur, (size_t)P->n * sizeof *P->eb_acc);
+    memcpy(P->ks_acc, P->ks_cur, (size_t)P->n * sizeof *P->ks_acc);
+    memcpy(P->N_acc, P->N_cur, (size_t)P->n * sizeof *P->N_acc);
+    memcpy(P->Q_acc, P->Q_cur, (size_t)P->n * sizeof *P->Q_acc);
+    P->fresh = 1;
+}
+
+void lce_rod_reject(lce_rod *r)
+{
+    rod_priv *P = r->priv;
+    memcpy(P->u, P->u_acc, (size_t)P->N * sizeof *P->u);
+    memcpy(P->v, P->v_acc, (size_t)(3 * (P->n + 1)) * sizeof *P->v);
+    memcpy(P->acc, P->a_acc, (size_t)(3 * (P->n + 1)) * sizeof *P->acc);
+    memcpy(P->eb_cur, P->eb_acc, (size_t)P->n * sizeof *P->eb_cur);
+    memcpy(P->ks_cur, P->ks_acc, (size_t)P->n * sizeof *P->ks_cur);
+    memcpy(P->N_cur, P->N_acc, (size_t)P->n * sizeof *P->N_cur);
+    memcpy(P->Q_cur, P->Q_acc, (size_t)P->n * sizeof *P->Q_cur);
+    P->fresh = 1;
+    P->bad = 0;
+    publish(r, P, P->eb_acc, P->ks_acc);
+}
+
+int lce_rod_n_unknowns(const lce_rod *r) { return ((const rod_priv *)r->priv)->N; }
+
+void lce_rod_get_unknowns(const lce_rod *r, double *u)
+{
+    const rod_priv *P = r->priv;
+    memcpy(u, P->u, (size_t)P->N * sizeof *u);
+}
+
+int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s,
+                 const double *u, double *res, lce_band *jac)
+{
+    rod_priv *P = r->priv;
+    double rn, dts = dt / P->T0;
+    int dyn = P->dyn && dts > 0;
+    return evaluate(P, u, dyn, dts, eps_bar, kappa_s, res, jac, &rn);
+}

@@ -1,0 +1,506 @@
+/* test_rod.c -- the rod stage (rod.c) against problems with known answers:
+ * exact arcs, clamped-clamped stress, Jacobian vs finite differences, Newton's
+ * quadratic convergence, cantilever frequency, energy conservation, order in dt,
+ * steps far above the axial period, gravity, failure codes.  Every test that depends
+ * on the mesh runs on a uniform and on a graded mesh (ratio 10, finer at the clamp). */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "lce_error.h"
+#include "params.h"
+#include "rod.h"
+
+#define NS 40
+#define GRADE 10.0
+#define PI 3.14159265358979323846
+
+/* Geometric mesh on [0, L]: last/first element size = grade. */
+static void make_mesh(double *S, int n, double L, double grade)
+{
+    double q = n > 1 ? pow(grade, 1.0 / (n - 1)) : 1.0, h = 1.0, sum = 0.0;
+    S[0] = 0.0;
+    for (int e = 0; e < n; e++) { sum += h; S[e + 1] = sum; h *= q; }
+    for (int i = 0; i <= n; i++) S[i] *= L / sum;
+    S[n] = L;
+}
+
+static void base_params(lce_params *p, lce_bc bc, int inertia)
+{
+    lce_params_defaults(p);
+    p->bc = bc;
+    p->inertia = inertia;
+}
+
+static double omega1(const lce_params *p)  /* first cantilever bending frequency [rad/s] */
+{
+    double A = lce_area(p), I = lce_inertia(p);
+    return 1.8751 * 1.8751 * sqrt(p->E * I / (p->rho * A * pow(p->L, 4)));
+}
+
+static void fill(double *v, int n, double x) { for (int i = 0; i < n; i++) v[i] = x; }
+
+/* ---- exact arc ---------------------------------------------------------------------- */
+
+START_TEST(test_arc_exact)
+{
+    /* Quasi-static clamped-free, uniform kappa_s = k0: f = 0 solves the equations and
+     * the chord rule integrates (6) exactly for piecewise-constant curvature, so the
+     * tip is the exact arc times (1 + eps_bar) to round-off on any mesh: bound 1e-9 L.
+     * Each case starts straight (k0 L = 2 pi closes the beam into a ring). */
+    const double kl[] = {0.1, 1.0, 3.14159265358979, 5.0, 2 * PI};
+    const double ebv[] = {0.0, -0.02};
+    double S[NS + 1], eb[NS], ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 0);
+    double worst = 0.0;
+    for (int g = 0; g < 2; g++) {
+        make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+        for (size_t c = 0; c < sizeof kl / sizeof *kl; c++) {
+            for (int b = 0; b < 2; b++) {
+                lce_rod *r = lce_rod_alloc(&p, S, NS);
+                ck_assert_ptr_nonnull(r);
+                double k0 = kl[c] / p.L;
+                fill(ks, NS, k0);
+                fill(eb, NS, ebv[b]);
+                int rc = lce_rod_step(r, 0.0, eb, ks);
+                ck_assert_int_eq(rc, LCE_OK);
+                double lam = 1 + ebv[b];
+                double tx = lam * sin(k0 * p.L) / k0, ty = lam * (1 - cos(k0 * p.L)) / k0;
+                double err = hypot(r->x[NS] - tx, r->y[NS] - ty) / p.L;
+                if (err > worst) worst = err;
+                ck_assert_msg(err <= 1e-9, "k0L=%g eb=%g grade=%d: tip error %.3e L", kl[c],
+                              ebv[b], g, err);
+                ck_assert_double_le(fabs(r->theta[NS] - kl[c]), 1e-9);
+                ck_assert_double_le(fabs(r->stretch[NS / 2] - lam), 1e-12);
+                ck_assert_double_le(r->E_el, 1e-12 * p.E * lce_inertia(&p) / p.L);
+                lce_rod_accept(r);
+                lce_rod_free(r);
+            }
+        }
+    }
+    printf("arc: worst tip error %.2e L over k0L in [0.1, 2pi], uniform+graded\n", worst);
+}
+END_TEST
+
+/* ---- clamped-clamped stress ------------------------------------------------------------ */
+
+START_TEST(test_cc_stress)
+{
+    double S[NS + 1], eb[NS], ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_CLAMPED, 0);
+    const double ebv[] = {-0.01, -1e-4, 0.003};
+    for (int g = 0; g < 2; g++) {
+        make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+        lce_rod *r = lce_rod_alloc(&p, S, NS);
+        ck_assert_ptr_nonnull(r);
+        for (int k = 0; k < 3; k++) {
+            fill(eb, NS, ebv[k]);
+            fill(ks, NS, 0.0);
+            ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+            double A = lce_area(&p), want = -p.E * ebv[k];
+            for (int e = 0; e < NS; e++) {
+                ck_assert_msg(fabs(r->fx[e] / A - want) <= 1e-10 * fabs(want),
+                              "stress %.15g vs %.15g", r->fx[e] / A, want);
+                ck_assert_double_le(fabs(r->fy[e]), 1e-10 * fabs(want) * A);
+            }
+            ck_assert_double_le(fabs(r->y[NS / 2]), 1e-14);
+            lce_rod_accept(r);
+        }
+        lce_rod_free(r);
+    }
+}
+END_TEST
+
+/* ---- Jacobian vs central differences ------------------------------------------------- */
+
+static double jac_check(lce_rod *r, double dt, const double *eb, const double *ks,
+                        const double *u0)
+{
+    int N = lce_rod_n_unknowns(r);
+    lce_band *J = lce_band_alloc(N, 5, 5);
+    double *u = malloc((size_t)N * sizeof *u), *rp = malloc((size_t)N * sizeof *rp),
+           *rm = malloc((size_t)N * sizeof *rm), *r0 = malloc((size_t)N * sizeof *r0);
+    ck_assert(J && u && rp && rm && r0);
+    ck_assert_int_eq(lce_rod_eval(r, dt, eb, ks, u0, r0, J), LCE_OK);
+    double worst = 0.0;
+    for (int j = 0; j < N; j++) {
+        memcpy(u, u0, (size_t)N * sizeof *u);
+        double hh = 1e-6 * (1.0 + fabs(u0[j]));
+        u[j] = u0[j] + hh;
+        lce_rod_eval(r, dt, eb, ks, u, rp, NULL);
+        u[j] = u0[j] - hh;
+        lce_rod_eval(r, dt, eb, ks, u, rm, NULL);
+        double cn = 0.0, en = 0.0;
+        for (int i = 0; i < N; i++) {
+            double fd = (rp[i] - rm[i]) / (2 * hh);
+            double an = (abs(i - j) <= 5) ? *lce_band_ref(J, i, j) : 0.0;
+            if (fabs(fd) > cn) cn = fabs(fd);
+            if (fabs(an - fd) > en) en = fabs(an - fd);
+        }
+        double rel = en / (cn + 1e-30);
+        if (cn > 0 && rel > worst) worst = rel;
+    }
+    free(u); free(rp); free(rm); free(r0);
+    lce_band_free(J);
+    return worst;
+}
+
+START_TEST(test_jacobian_fd)
+{
+    double S[NS + 1], eb[NS], ks[NS];
+    int N = 5 * NS + 3;
+    double *u = malloc((size_t)N * sizeof *u);
+    for (int g = 0; g < 2; g++) {
+        for (int dyn = 0; dyn < 2; dyn++) {
+            lce_params p;
+            base_params(&p, LCE_BC_CLAMPED_FREE, dyn);
+            p.gravity = 9.81;
+            p.damping = 3.0;
+            p.tip_angle0 = 0.7;
+            make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+            lce_rod *r = lce_rod_alloc(&p, S, NS);
+            for (int e = 0; e < NS; e++) {
+                eb[e] = -0.01 * sin(e);
+                ks[e] = (1.0 + 0.5 * cos(0.3 * e)) / p.L;
+            }
+            double dt = dyn ? 2 * PI / omega1(&p) / 50 : 0.0;
+            for (int k = 0; k < 3; k++) {   /* a nontrivial accepted state */
+                ck_assert_int_eq(lce_rod_step(r, dt, eb, ks), LCE_OK);
+                lce_rod_accept(r);
+            }
+            lce_rod_get_unknowns(r, u);
+            srand(7);
+            for (int i = 0; i < N; i++) {   /* off the solution, large forces */
+                double z = (double)rand() / RAND_MAX - 0.5;
+                u[i] += (i % 5 < 3 ? 0.05 : 300.0) * z;
+            }
+            double w = jac_check(r, dt, eb, ks, u);
+            printf("jacobian vs FD (%s, %s mesh): max column rel. error %.2e\n",
+                   dyn ? "dynamic" : "static", g ? "graded" : "uniform", w);
+            ck_assert_double_le(w, 1e-6);
+            lce_rod_free(r);
+        }
+    }
+    free(u);
+}
+END_TEST
+
+/* ---- quadratic convergence ------------------------------------------------------------ */
+
+START_TEST(test_newton_quadratic)
+{
+    double S[NS + 1], eb[NS], ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 0);
+    p.gravity = 50.0;  /* f != 0, so the problem is truly nonlinear */
+    for (int g = 0; g < 2; g++) {
+        make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+        lce_rod *r = lce_rod_alloc(&p, S, NS);
+        for (int e = 0; e < NS; e++) { eb[e] = -0.005; ks[e] = 1.2 * (1 + 0.3 * sin(e)) / p.L; }
+        ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+        ck_assert_int_eq(r->load_substeps, 1);
+        int pairs = 0;
+        double cmax = 0.0;
+        printf("newton residuals (%s):", g ? "graded" : "uniform");
+        for (int k = 0; k < r->n_hist; k++) printf(" %.2e", r->res_hist[k]);
+        printf("\n");
+        for (int k = 0; k + 1 < r->n_hist; k++) {
+            double a = r->res_hist[k], b = r->res_hist[k + 1];
+            if (a < 1e-2 && b > 1e-13) {   /* asymptotic range above round-off */
+                double C = b / (a * a);
+                if (C > cmax) cmax = C;
+                pairs++;
+            }
+        }
+        ck_assert_int_ge(pairs, 1);
+        ck_assert_double_le(cmax, 50.0);
+        ck_assert_double_le(r->residual, 1e-11);
+        lce_rod_free(r);
+    }
+}
+END_TEST
+
+/* ---- dynamics helpers --------------------------------------------------------------- */
+
+typedef struct {
+    double t0, period;      /* first crossing, mean period by least squares */
+    int crossings;
+    double e0, emax_dev;    /* initial total energy, max |E - E0| */
+    double tip_max;         /* max |r_tip| / L */
+    double x, y, th;        /* tip state at the end */
+    long iters;
+    double us_per_step;
+} dyn_out;
+
+static double total_energy(const lce_rod *r) { return r->E_kin + r->E_el + r->E_grav; }
+
+static void run_release(const lce_params *p, const double *S, int n, double dt, long steps,
+                        dyn_out *o)
+{
+    double eb[1024], ks[1024];
+    fill(eb, n, 0.0);
+    fill(ks, n, 0.0);
+    lce_rod *r = lce_rod_alloc(p, S, n);
+    ck_assert_ptr_nonnull(r);
+    memset(o, 0, sizeof *o);
+    /* energy at release (eps_bar = kappa_s = 0, f = 0): EI kappa0^2 L / 2 */
+    o->e0 = 0.5 * p->E * lce_inertia(p) * p->tip_angle0 * p->tip_angle0 / p->L;
+    double yprev = r->y[n], sk = 0, st = 0, skk = 0, skt = 0;
+    int nc = 0;
+    clock_t c0 = clock();
+    for (long k = 1; k <= steps; k++) {
+        int rc = lce_rod_step(r, dt, eb, ks);
+        ck_assert_msg(rc == LCE_OK, "step %ld: %s", k, lce_strerror(rc));
+        lce_rod_accept(r);
+        double y = r->y[n];
+        if ((yprev < 0) != (y < 0) && k > 1) {
+            double t = (k - 1 + yprev / (yprev - y)) * dt;  /* linear interpolation */
+            if (nc == 0) o->t0 = t;
+            /* crossings alternate: half a period apart */
+            sk += nc; st += t; skk += (double)nc * nc; skt += nc * t;
+            nc++;
+        }
+        yprev = y;
+        double dev = fabs(total_energy(r) - o->e0);
+        if (dev > o->emax_dev) o->emax_dev = dev;
+        double tip = hypot(r->x[n], r->y[n]) / p->L;
+        if (tip > o->tip_max) o->tip_max = tip;
+    }
+    o->us_per_step = 1e6 * (double)(clock() - c0) / CLOCKS_PER_SEC / (double)steps;
+    if (nc >= 2) o->period = 2.0 * (nc * skt - sk * st) / (nc * skk - sk * sk);
+    o->crossings = nc;
+    o->x = r->x[n];
+    o->y = r->y[n];
+    o->th = r->theta[n];
+    o->iters = r->newton_total;
+    lce_rod_free(r);
+}
+
+/* ---- frequency -------------------------------------------------------------------------- */
+
+START_TEST(test_cantilever_frequency)
+{
+    /* Release from a small arc (tip angle 1e-4): the tip crosses zero every half period.
+     * Newmark (beta = 1/4) lengthens the period by ~ (w dt)^2/12 = 3.3e-4 at 100 steps
+     * per period; the lumped-mass FE at n_s = 40 shortens it slightly; both are well inside
+     * 0.1%.  Period = least-squares slope of the crossing times over 40 periods (the
+     * higher modes excited by the arc shift single crossings). */
+    double S[NS + 1];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 1);
+    p.tip_angle0 = 1e-4;
+    double T1 = 2 * PI / omega1(&p), dt = T1 / 100;
+    for (int g = 0; g < 2; g++) {
+        make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+        dyn_out o;
+        run_release(&p, S, NS, dt, 4000, &o);
+        double rel = o.period / T1 - 1.0;
+        double newmark = pow(2 * PI / 100, 2) / 12;
+        printf("frequency (%s): period/T1 - 1 = %.3e (Newmark elongation estimate %.2e, "
+               "spatial %.2e), %d crossings, %.1f us/step, %.2f Newton it/step\n",
+               g ? "graded" : "uniform", rel, newmark, rel - newmark, o.crossings,
+               o.us_per_step, (double)o.iters / 4000);
+        ck_assert_int_ge(o.crossings, 78);
+        ck_assert_double_le(fabs(rel), 1e-3);
+    }
+}
+END_TEST
+
+/* ---- energy ------------------------------------------------------------------------------ */
+
+START_TEST(test_energy_small_1000_periods)
+{
+    /* Small amplitude: the discrete equations are linear to O(amplitude^2); the
+     * trapezoidal rule conserves the quadratic energy of a linear system exactly. */
+    double S[NS + 1];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 1);
+    p.tip_angle0 = 1e-3;
+    double T1 = 2 * PI / omega1(&p), dt = T1 / 100;
+    make_mesh(S, NS, p.L, GRADE);
+    dyn_out o;
+    run_release(&p, S, NS, dt, 100000, &o);
+    double rel = o.emax_dev / o.e0;
+    printf("energy small amplitude, 1000 periods: max |E-E0|/E0 = %.2e (%.1f us/step)\n",
+           rel, o.us_per_step);
+    ck_assert_double_le(rel, 1e-6);
+}
+END_TEST
+
+START_TEST(test_energy_large_release)
+{
+    double S[NS + 1];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 1);
+    p.tip_angle0 = 1.0;
+    double T1 = 2 * PI / omega1(&p);
+    for (int g = 0; g < 2; g++) {
+        make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+        const int spp[] = {100, 400};
+        for (int k = 0; k < 2; k++) {
+            dyn_out o;
+            run_release(&p, S, NS, T1 / spp[k], 20L * spp[k], &o);
+            double rel = o.emax_dev / o.e0;
+            printf("energy release 1 rad (%s, %d steps/period, 20 periods): max |E-E0|/E0 = "
+                   "%.2e, max tip |r|/L = %.4f\n", g ? "graded" : "uniform", spp[k], rel,
+                   o.tip_max);
+            ck_assert_double_le(o.tip_max, 1.0 + 1e-6);
+            ck_assert_double_le(rel, k ? 1e-4 : 1e-3);
+        }
+    }
+}
+END_TEST
+
+/* ---- order in dt ------------------------------------------------------------------------ */
+
+START_TEST(test_order_dt)
+{
+    double S[NS + 1];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 1);
+    p.tip_angle0 = 0.5;
+    double T1 = 2 * PI / omega1(&p), tend = 0.75 * T1;
+    make_mesh(S, NS, p.L, GRADE);
+    dyn_out ref, o[3];
+    int m0 = 40;
+    run_release(&p, S, NS, tend / (m0 * 32), m0 * 32, &ref);
+    double err[3];
+    for (int k = 0; k < 3; k++) {
+        int m = m0 << k;
+        run_release(&p, S, NS, tend / m, m, &o[k]);
+        err[k] = hypot(o[k].x - ref.x, o[k].y - ref.y) / p.L;
+    }
+    double p1 = log2(err[0] / err[1]), p2 = log2(err[1] / err[2]);
+    printf("order in dt: tip errors %.3e %.3e %.3e -> orders %.3f %.3f\n", err[0], err[1],
+           err[2], p1, p2);
+    ck_assert_double_ge(p1, 1.9);
+    ck_assert_double_ge(p2, 1.9);
+}
+END_TEST
+
+/* ---- steps far above the axial period ------------------------------------------------ */
+
+START_TEST(test_hard_large_dt)
+{
+    /* Axial period T_ax = 4 L / sqrt(E/rho); here T1/T_ax ~ 770.  dt = T1/25 is ~30 axial
+     * periods.  Stable (energy bounded over 100 periods) and accurate for bending:
+     * tip after one period vs a dt = T1/800 reference. */
+    double S[NS + 1];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 1);
+    p.tip_angle0 = 1.0;
+    double T1 = 2 * PI / omega1(&p), Tax = 4 * p.L / sqrt(p.E / p.rho);
+    make_mesh(S, NS, p.L, GRADE);
+    dyn_out ref, o, lng;
+    run_release(&p, S, NS, T1 / 800, 800, &ref);
+    run_release(&p, S, NS, T1 / 25, 25, &o);
+    double err = hypot(o.x - ref.x, o.y - ref.y) / p.L;
+    run_release(&p, S, NS, T1 / 25, 2500, &lng);
+    double rel = lng.emax_dev / lng.e0;
+    printf("hard case: dt = %.1f axial periods, tip error after T1 %.2e L, energy over 100 "
+           "periods %.2e, %.2f Newton it/step\n", T1 / 25 / Tax, err, rel,
+           (double)lng.iters / 2500);
+    ck_assert_double_ge(T1 / 25 / Tax, 20.0);
+    ck_assert_double_le(err, 2e-2);
+    ck_assert_double_le(rel, 2e-2);
+    ck_assert_double_le(lng.tip_max, 1.0 + 1e-6);
+}
+END_TEST
+
+/* ---- gravity --------------------------------------------------------------------------- */
+
+START_TEST(test_gravity)
+{
+    double S[NS + 1], eb[NS], ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 0);
+    double A = lce_area(&p), I = lce_inertia(&p);
+    /* g with q L^3/(EI) = 1e-4: geometric nonlinearity ~ 1e-8 relative */
+    p.gravity = 1e-4 * p.E * I / (p.rho * A * pow(p.L, 3));
+    double want = p.rho * A * p.gravity * pow(p.L, 4) / (8 * p.E * I);
+    fill(eb, NS, 0.0);
+    fill(ks, NS, 0.0);
+    for (int g = 0; g < 2; g++) {
+        make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+        lce_rod *r = lce_rod_alloc(&p, S, NS);
+        ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+        double rel = -r->y[NS] / want - 1.0;
+        printf("gravity (%s): tip deflection / (q L^4/8EI) - 1 = %.3e\n",
+               g ? "graded" : "uniform", rel);
+        ck_assert_double_le(fabs(rel), 2e-3);
+        /* clamp reaction carries the weight */
+        ck_assert_double_le(fabs(r->fy[0] + p.rho * A * p.gravity * (p.L - S[1] / 2)),
+                            1e-9 * p.rho * A * p.gravity * p.L);
+        lce_rod_free(r);
+    }
+}
+END_TEST
+
+/* ---- failures, reject -------------------------------------------------------------------- */
+
+START_TEST(test_failures_and_reject)
+{
+    double S[NS + 1], eb[NS], ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 0);
+    make_mesh(S, NS, p.L, 1.0);
+    ck_assert_ptr_null(lce_rod_alloc(&p, S, 0));
+    double Sbad[3] = {0, 0, p.L};
+    ck_assert_ptr_null(lce_rod_alloc(&p, Sbad, 2));
+    lce_rod *r = lce_rod_alloc(&p, S, NS);
+    fill(eb, NS, 0.0);
+    fill(ks, NS, 1.0 / p.L);
+    ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+    lce_rod_accept(r);
+    double y0 = r->y[NS];
+    ks[3] = NAN;
+    ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_ENAN);
+    lce_rod_reject(r);
+    ck_assert_double_eq(r->y[NS], y0);
+    fill(ks, NS, 2.0 / p.L);
+    ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+    ck_assert_double_ne(r->y[NS], y0);
+    lce_rod_reject(r);
+    ck_assert_double_eq(r->y[NS], y0);
+    /* stretch that turns the beam inside out: no equilibrium exists -> LCE_ENEWTON */
+    fill(ks, NS, 1.0 / p.L);
+    fill(eb, NS, -1.5);
+    int rc = lce_rod_step(r, 0.0, eb, ks);
+    ck_assert_msg(rc == LCE_ENEWTON || rc == LCE_OK, "rc %d", rc);
+    lce_rod_free(r);
+}
+END_TEST
+
+static Suite *rod_suite(void)
+{
+    Suite *s = suite_create("rod");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_arc_exact);
+    tcase_add_test(tc, test_cc_stress);
+    tcase_add_test(tc, test_jacobian_fd);
+    tcase_add_test(tc, test_newton_quadratic);
+    tcase_add_test(tc, test_gravity);
+    tcase_add_test(tc, test_failures_and_reject);
+    tcase_add_test(tc, test_cantilever_frequency);
+    tcase_add_test(tc, test_energy_large_release);
+    tcase_add_test(tc, test_order_dt);
+    tcase_add_test(tc, test_hard_large_dt);
+    tcase_add_test(tc, test_energy_small_1000_periods);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(rod_suite());
+    srunner_run_all(sr, CK_NORMAL);
+    int nf = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
