@@ -34,8 +34,12 @@
  * second order in dt; at a flip of the lit face the two triangles as above.  H (eq. 4) is the trapezoid of zeta d (J_in - J_out)/dz plus the
  * indirect term (U - Delta) n_c/tau.
  *
- * Strain moments (eqs. 1, 10, 11): with layer-constant values, int_layer z dz = z_j dz
- * exactly, so <eps_p> = mean_j eps_j and (A/I)<-z eps_p> = (12/h^2) mean_j(-z_j eps_j).
+ * Strain moments (eqs. 1, 10, 11): <eps_p> = mean_j eps_j is exact for layer averages.
+ * The first moment with layer-constant values, sum_j z_j eps_j dz, misses the slope inside
+ * the layers (for a linear profile it is short by exactly 1/n_z^2 = 0.4% at n_z = 16), so
+ * (A/I)<-z eps_p> = (12/h^3) sum_j -(z_j eps_j dz + eps'_j dz^3/12) with eps'_j from
+ * neighbouring layers: exact for linear profiles, ~1e-6 relative for the bleaching profile
+ * at n_z = 16 (test_photochem).
  */
 #include "photochem.h"
 
@@ -292,14 +296,26 @@ void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
     for (int i = 0; i < n_cs; i++) {
         const double *n = nc + (size_t)i * n_z;
         const double *Ti = thermal ? T + (size_t)i * n_z : NULL;
-        double s0 = 0.0, s1 = 0.0;
+#define EPS(j) (-cch * n[(j)] - (thermal ? cth * (Ti[(j)] - T0) : 0.0))   /* eq. (1) */
+        double s0 = 0.0, s1 = 0.0, sl = 0.0;
         for (int j = 0; j < n_z; j++) {
-            double eps = -cch * n[j] - (thermal ? cth * (Ti[j] - T0) : 0.0);   /* eq. (1) */
+            double eps = EPS(j);
             double z = -0.5 * h + (j + 0.5) * dz;
             s0 += eps;
             s1 -= z * eps;
         }
-        eps_bar[i] = s0 / n_z;                       /* eq. (10): <eps_p> */
-        kappa_s[i] = 12.0 / (h * h) * s1 / n_z;      /* eq. (11): (A/I) <-z eps_p> */
+        /* first-moment correction: int_layer z eps dz = z_j eps_j dz + eps'_j dz^3/12 + O(dz^5),
+         * eps'_j dz by central differences (one-sided second order at the faces); the sum
+         * telescopes to the layers next to the faces */
+        if (n_z >= 3) {
+            sl = 0.5 * (EPS(n_z - 1) + EPS(n_z - 2) - EPS(1) - EPS(0))       /* interior */
+               + 0.5 * (-3.0 * EPS(0) + 4.0 * EPS(1) - EPS(2))                /* bottom */
+               + 0.5 * (3.0 * EPS(n_z - 1) - 4.0 * EPS(n_z - 2) + EPS(n_z - 3)); /* top */
+        } else if (n_z == 2) {
+            sl = 2.0 * (EPS(1) - EPS(0));
+        }
+#undef EPS
+        eps_bar[i] = s0 / n_z;                                   /* eq. (10): <eps_p> */
+        kappa_s[i] = 12.0 / (h * h) * (s1 - sl * dz / 12.0) / n_z;   /* eq. (11): (A/I) <-z eps_p> */
     }
 }

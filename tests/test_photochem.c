@@ -348,8 +348,9 @@ START_TEST(test_strain)
         nc[n_z + j] = 0.3 + 1e4 * z;    /* section 1: linear n_c and T in z */
         T[n_z + j] = 296.0 + 2e5 * z;
     }
-    /* mean(z_j^2) over layer centres = h^2/12 (1 - 1/n_z^2) */
-    double mz2 = h * h / 12.0 * (1.0 - 1.0 / (n_z * n_z));
+    /* linear profiles: the slope-corrected moment is exact, <z^2> = h^2/12 (the midpoint
+     * rule alone would give h^2/12 (1 - 1/n_z^2)) */
+    double mz2 = h * h / 12.0;
     lce_photo_strain(&p, 2, n_z, nc, T, eb, ks);
     ck_assert_double_eq_tol(eb[0], -p.C_ch * 0.5 - p.C_th * 4.0, 1e-15);
     ck_assert_double_eq_tol(ks[0], 0.0, 1e-9);
@@ -373,6 +374,39 @@ START_TEST(test_strain)
 }
 END_TEST
 
+START_TEST(test_strain_moment_accuracy)
+{
+    /* kappa_s of the exact bleaching profile (layer averages exact) against the exact
+     * first moment (composite Simpson, 20000 panels): relative error at n_z = 16 and the
+     * gain over the plain midpoint moment (which is off by ~1/n_z^2). */
+    const double svals[3] = {0.05, 0.4, 2.0};
+    for (int c = 0; c < 3; c++) {
+        double s = svals[c], e[3];
+        for (int r = 0; r < 3; r++) {
+            lce_params p = base(8 << r);
+            p.effects = LCE_FX_CHEMICAL;
+            double nc[32], eb, ks;
+            exact_bleach(&p, s, nc, NULL, 0.0);
+            lce_photo_strain(&p, 1, p.n_z, nc, NULL, &eb, &ks);
+            int M = 20000;
+            double h = p.h, A = expm1(s), q = 0.0;
+            for (int k = 0; k <= M; k++) {
+                double z = -h / 2 + k * h / M, x = (h / 2 - z) / p.d;
+                double n = 1.0 - exp(x) / (A + exp(x));
+                q += (k == 0 || k == M ? 1 : (k % 2 ? 4 : 2)) * z * p.C_ch * n;
+            }
+            q *= h / M / 3.0;
+            double ex = 12.0 / (h * h * h) * q;
+            e[r] = fabs(ks - ex) / fabs(ex);
+        }
+        fprintf(stderr, "kappa_s of bleaching profile, s = %g: rel err n_z 8/16/32: %.2e %.2e %.2e\n",
+                s, e[0], e[1], e[2]);
+        ck_assert_msg(e[1] <= 1e-5, "s %g: kappa_s rel err %g at n_z = 16", s, e[1]);
+        ck_assert(e[2] < e[0]);
+    }
+}
+END_TEST
+
 static Suite *photo_suite(void)
 {
     Suite *s = suite_create("photochem");
@@ -388,6 +422,7 @@ static Suite *photo_suite(void)
     tcase_add_test(tc, test_no_light_gamma0);
     tcase_add_test(tc, test_cache_and_errors);
     tcase_add_test(tc, test_strain);
+    tcase_add_test(tc, test_strain_moment_accuracy);
     suite_add_tcase(s, tc);
     return s;
 }
