@@ -16,12 +16,16 @@
  * switch. [W/m^2] */
 double lce_light_jbar(const lce_params *p, double t);
 
-/* The first light switch strictly after t (INFINITY for steady light). */
+/* The first light switch strictly after t (INFINITY for steady light).  Switch times are
+ * always the same doubles, k*P and k*P + pulse_on; a switch within 64 ulps of t (a clock
+ * that landed just short of it) counts as reached, so the answer is never t itself nor
+ * a 1e-16 s step away. */
 double lce_light_next_switch(const lce_params *p, double t);
 
 /* Entering intensity for n_cs cross-sections at reference arc length S[i] [m] with angle
  * theta[i] [rad]: Jsurf[i] = Jbar*|cos(theta_i + alpha)| [W/m^2] if S[i]/L lies in
- * [lit_from, lit_to], else 0; face[i] = +1 (top lit) or -1 (bottom lit). */
+ * [lit_from, lit_to] (with 1e-12 L slack for the rounding of lit_from*L), else 0;
+ * face[i] = +1 (top lit, c >= 0) or -1 (bottom lit), also where unlit. */
 void lce_light_surface(const lce_params *p, double jbar, int n_cs, const double *S,
                        const double *theta, double *Jsurf, signed char *face);
 

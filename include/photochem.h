@@ -33,8 +33,14 @@ void lce_photo_free(lce_photo *ph);
 /* Advance eq. (2) over [t, t+dt] from nc0 to nc, with the light entering cross-section i
  * through face0[i] with Jsurf0[i] at the start of the step and through face1[i] with
  * Jsurf1[i] at its end (both for the light phase of this step; see light.h).
- * Second order in dt; fills nc, J, H.  May be called many times for one step
- * (staggered iteration): it always restarts from nc0.  Returns LCE_OK or LCE_ENAN. */
+ * decay = off: exact in z and, for constant Jsurf, in t (int Jsurf dt by the trapezoid:
+ * second order when theta moves); decay = on: second order (trapezoid of J, one
+ * predictor-corrector).  A flip of the lit face within the step splits the fluence into
+ * the two triangles of the linear signed intensity.  H is exact for the computed n_c
+ * (zeta (n_c' - n_c)/(Gamma dt) with decay off).  J is the end-of-step layer average.
+ * Fills nc, J, H.  May be called many times for one step
+ * (staggered iteration): it always restarts from nc0.  Returns LCE_OK, LCE_ENAN (non-finite
+ * input or result) or LCE_EARG (dt <= 0).  Allocates nothing. */
 int lce_photo_step(lce_photo *ph, double dt, const double *Jsurf0, const signed char *face0,
                    const double *Jsurf1, const signed char *face1);
 
