@@ -426,7 +426,8 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
                 }
             }
         /* bending (11) at the midpoint: Pi_b quadratic, its midpoint gradient is exact */
-        const double Mt = 0.5 * (u[tb] - u[ta] + u0[tb] - u0[ta]) / ds - ks[e] * L;
+        /* kappa_s at the step midpoint too: second order when the light changes it */
+        const double Mt = 0.5 * (u[tb] - u[ta] + u0[tb] - u0[ta]) / ds - 0.5 * (ks[e] + P->ks_acc[e]) * L;
         if (fabs(f[0]) > fmax) fmax = fabs(f[0]);
         if (fabs(f[1]) > fmax) fmax = fabs(f[1]);
         if (fabs(Mt) + fabs(u[tb] - u[ta]) / ds > mmax) mmax = fabs(Mt) + fabs(u[tb] - u[ta]) / ds;

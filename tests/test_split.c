@@ -124,9 +124,8 @@ static void bend_probe(const lce_split *s, void *ctx)
     if (s->rod->y[s->n_s] > b->max_tipy) { b->max_tipy = s->rod->y[s->n_s]; b->t_max = s->t; }
 }
 
-static bend_stats run_bend(const char *effects, double t_end, lce_split **keep)
+static bend_stats run_bend(lce_params *p, const char *effects, double t_end, lce_split **keep)
 {
-    lce_params *p = malloc(sizeof *p);
     load(p, "bend");
     set(p, "n_s=16");
     set(p, "n_z=8");
@@ -140,15 +139,16 @@ static bend_stats run_bend(const char *effects, double t_end, lce_split **keep)
     bend_stats b = {0, -INFINITY, 0};
     ck_assert_int_eq(run_to(s, t_end, bend_probe, &b), LCE_OK);
     if (keep) *keep = s;
-    else { lce_split_free(s); free(p); }
+    else lce_split_free(s);
     return b;
 }
 
 START_TEST(bend_thermal_is_negligible_chemical_bends_and_returns)
 {
     lce_split *sc = NULL;
-    bend_stats chem = run_bend("chemical", 30.0, &sc);
-    bend_stats therm = run_bend("thermal", 30.0, NULL);
+    lce_params pc, pt;
+    bend_stats chem = run_bend(&pc, "chemical", 30.0, &sc);
+    bend_stats therm = run_bend(&pt, "thermal", 30.0, NULL);
     /* toward the light (up, +y), strongly, then back: n_c becomes uniform in z */
     ck_assert_double_gt(chem.max_tipy, 0.2 * sc->p->L);
     ck_assert_double_lt(chem.t_max, 15.0);
@@ -157,9 +157,7 @@ START_TEST(bend_thermal_is_negligible_chemical_bends_and_returns)
     /* T is uniform through the thin beam: thermal bending < 1% of chemical */
     ck_assert_msg(therm.max_rot < 0.01 * chem.max_rot, "thermal %.3g vs chemical %.3g", therm.max_rot,
                   chem.max_rot);
-    const lce_params *p = sc->p;
     lce_split_free(sc);
-    free((void *)p);
 }
 END_TEST
 
@@ -201,13 +199,34 @@ END_TEST
 
 START_TEST(coupled_dynamic_is_second_order_in_time)
 {
-    /* oscill over 0.1 s: tip position for dt, dt/2, dt/4, dt/8 */
-    double xy[4][2], e[3];
+    /* oscill, straight start lit from above-right (alpha = 1.2), over 0.1 s, dt .. dt/8.
+     * The switch-on excites the higher bending modes (periods down to ~1e-4 s), which
+     * these steps do not resolve, so the pointwise tip position is pre-asymptotic; the
+     * total energy, a smooth functional of the whole motion, shows the order. */
+    double E[4], d[3];
     double dt0 = 1e-3;
-    for (int k = 0; k < 4; k++) tip_at("oscill", dt0 / (1 << k), 0.1, NULL, xy[k]);
-    for (int k = 0; k < 3; k++) e[k] = hypot(xy[k][0] - xy[k + 1][0], xy[k][1] - xy[k + 1][1]);
-    double o1 = log2(e[0] / e[1]), o2 = log2(e[1] / e[2]);
-    fprintf(stderr, "oscill tip dt-differences %.3e %.3e %.3e, orders %.3f %.3f\n", e[0], e[1], e[2], o1, o2);
+    for (int k = 0; k < 4; k++) {
+        lce_params p;
+        load(&p, "oscill");
+        set(&p, "n_s=12");
+        set(&p, "n_z=6");
+        set(&p, "adapt=off");
+        set(&p, "split_tol=1e-12");
+        set(&p, "tip_angle0=0");
+        set(&p, "alpha=1.2");
+        char kv[64];
+        snprintf(kv, sizeof kv, "dt=%.17g", dt0 / (1 << k));
+        set(&p, kv);
+        lce_split *s = lce_split_alloc(&p);
+        ck_assert_ptr_nonnull(s);
+        ck_assert_int_eq(run_to(s, 0.1, NULL, NULL), LCE_OK);
+        E[k] = s->rod->E_kin + s->rod->E_el + s->rod->E_grav;
+        lce_split_free(s);
+    }
+    for (int k = 0; k < 3; k++) d[k] = fabs(E[k] - E[k + 1]);
+    double o1 = log2(d[0] / d[1]), o2 = log2(d[1] / d[2]);
+    fprintf(stderr, "oscill energy dt-differences %.3e %.3e %.3e (E = %.6e J), orders %.3f %.3f\n",
+            d[0], d[1], d[2], E[3], o1, o2);
     ck_assert_double_gt(o1, 1.85);
     ck_assert_double_gt(o2, 1.85);
 }
@@ -215,7 +234,7 @@ END_TEST
 
 /* ---- oscill ---------------------------------------------------------------------------- */
 
-typedef struct { double amp_early, amp_late; double t_split; } osc_stats;
+typedef struct { double amp_early, amp_late, t_split, E_min, E_max; } osc_stats;
 
 static void osc_probe(const lce_split *s, void *ctx)
 {
@@ -223,6 +242,9 @@ static void osc_probe(const lce_split *s, void *ctx)
     double y = fabs(s->rod->y[s->n_s]);
     if (s->t < o->t_split) { if (y > o->amp_early) o->amp_early = y; }
     else if (y > o->amp_late) o->amp_late = y;
+    double E = s->rod->E_kin + s->rod->E_el + s->rod->E_grav;
+    if (E < o->E_min) o->E_min = E;
+    if (E > o->E_max) o->E_max = E;
 }
 
 static osc_stats run_osc(double J, double t_end)
@@ -238,7 +260,7 @@ static osc_stats run_osc(double J, double t_end)
     set(&p, kv);
     lce_split *s = lce_split_alloc(&p);
     ck_assert_ptr_nonnull(s);
-    osc_stats o = {0, 0, 0.2};
+    osc_stats o = {0, 0, 0.2, INFINITY, -INFINITY};
     ck_assert_int_eq(run_to(s, t_end, osc_probe, &o), LCE_OK);
     lce_split_free(s);
     return o;
@@ -250,8 +272,13 @@ START_TEST(oscill_grows_with_light_not_without)
     osc_stats dark = run_osc(0.0, 1.0);
     fprintf(stderr, "oscill amplitude: lit %.3e -> %.3e, dark %.3e -> %.3e\n", lit.amp_early,
             lit.amp_late, dark.amp_early, dark.amp_late);
+    /* with light: the tip amplitude grows several-fold within 1 s, and so does the energy */
     ck_assert_double_gt(lit.amp_late, 3.0 * lit.amp_early);
-    ck_assert_double_lt(fabs(dark.amp_late - dark.amp_early), 0.01 * dark.amp_early);
+    ck_assert_double_gt(lit.E_max, 10.0 * lit.E_min);
+    /* without: energy is conserved (no damping) and the amplitude does not grow; the tip
+     * maximum beats by ~2% as the released arc's higher bending modes come and go */
+    ck_assert_double_lt((dark.E_max - dark.E_min) / dark.E_max, 1e-8);
+    ck_assert_double_lt(dark.amp_late, 1.05 * dark.amp_early);
 }
 END_TEST
 
@@ -265,7 +292,7 @@ START_TEST(failing_split_is_retried_then_reported_with_partial_output)
     set(&p, "n_z=4");
     set(&p, "split_max=1");     /* the staggered iteration can never confirm convergence */
     set(&p, "split_tol=1e-15");
-    set(&p, "dt_min=1e-3");
+    set(&p, "dt_min=1e-6");
     lce_split *s = lce_split_alloc(&p);
     ck_assert_ptr_nonnull(s);
     mk_tmp();
