@@ -169,7 +169,9 @@ static int set_value(lce_params *p, int k, const char *v, size_t vlen, const whe
             /* "40.0" or "4e1": a number, but this key counts something. */
             char *dend = NULL;
             (void)strtod(buf, &dend);
-            if (!*dend) return fail(w, key->name, nlen, "must be a whole number written without '.' or exponent: '%s'", q);
+            if (!*dend)
+                return fail(w, key->name, nlen,
+                            "must be a whole number written without '.' or exponent: '%s'", q);
             return fail(w, key->name, nlen, "trailing garbage after the integer: '%s'", q);
         }
         if (errno == ERANGE || x < (long)key->lo || x > (long)key->hi) {
@@ -247,7 +249,9 @@ static int set_name(lce_params *p, const char *path, char *err, size_t errlen)
     size_t n = strlen(base);
     if (n > 6 && strcmp(base + n - 6, ".scene") == 0) n -= 6;
     if (strlen(path) >= sizeof p->file || n >= sizeof p->name) {
-        if (err && errlen) snprintf(err, errlen, "%s: cannot open: path longer than %zu bytes or scene name longer than %zu", path, sizeof p->file - 1, sizeof p->name - 1);
+        if (err && errlen)
+            snprintf(err, errlen, "%s: cannot open: path longer than %zu bytes or scene name longer than %zu",
+                     path, sizeof p->file - 1, sizeof p->name - 1);
         return LCE_EPARSE;
     }
     memcpy(p->name, base, n);
