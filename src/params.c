@@ -57,7 +57,7 @@ static const key_t_ KEYS[] = {
     I(n_s, 40, 1, 100000), I(n_z, 16, 1, 10000), D(mesh_grade, 1, 1, 1e4, 0),
     D(dt, 0.05, 0, 1e6, 1), D(dt_min, 1e-9, 0, 1e3, 1), B(adapt, 1),
     D(rtol, 1e-4, 0, 1, 1), D(atol, 1e-8, 0, 1, 1),
-    D(split_tol, 1e-9, 0, 1, 1), I(split_max, 30, 1, 10000),
+    D(split_tol, 1e-6, 0, 1, 1), I(split_max, 30, 1, 10000),
     EN(heat_model, LCE_HEAT_AUTO, HEAT_WORDS),
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))

@@ -187,7 +187,9 @@ int lce_split_step(lce_split *s, double dt, int restart)
         }
         memcpy(s->theta1, th_new, (size_t)na * sizeof(double));
         change = fmax(dk / kmax, dl);
-        if ((it > 1 && change <= p->split_tol) || dth <= p->split_tol * thmax) {
+        /* converged: curvature and stretch stopped changing, or the angle fed to the
+         * light reproduced itself, or the light does not see the angle at all (dark) */
+        if ((it > 1 && change <= p->split_tol) || dth <= p->split_tol * thmax || jbar == 0.0) {
             converged = 1;
             break;
         }
