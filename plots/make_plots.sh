@@ -13,6 +13,8 @@ run photostress_air photostress --set h_c=5
 run bend bend
 run bend_chemical bend --set effects=chemical
 run bend_thermal bend --set effects=thermal
+run bend_cn bend --set heat_model=cn
 run oscill oscill
 for g in plots/fig*.gp; do gnuplot "$g"; done
+./plots/headline.sh
 ls plots/*.png
