@@ -25,6 +25,16 @@ static void on_sigint(int sig)
     g_stop = 1;
 }
 
+/* One line on stderr: control characters (a newline in a path) are escaped. */
+static void say(const char *msg)
+{
+    for (const unsigned char *c = (const unsigned char *)msg; *c; c++) {
+        if (*c < 32 || *c == 127) fprintf(stderr, "\\x%02x", *c);
+        else fputc(*c, stderr);
+    }
+    fputc('\n', stderr);
+}
+
 static void usage(FILE *f)
 {
     fputs("usage: lcebeam run SCENE [--set key=value]... [--out DIR]\n"
@@ -69,7 +79,7 @@ int main(int argc, char **argv)
     char err[1024];
     lce_params_defaults(&p);
     if (lce_params_read_file(&p, argv[2], err, sizeof err) != LCE_OK) {
-        fprintf(stderr, "%s\n", err);
+        say(err);
         return 2;
     }
     const char *out = NULL;
@@ -77,12 +87,12 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "--set")) {
             if (i + 1 >= argc) { fprintf(stderr, "--set: missing key=value\n"); return 2; }
             if (lce_params_set(&p, argv[++i], err, sizeof err) != LCE_OK) {
-                fprintf(stderr, "%s\n", err);
+                say(err);
                 return 2;
             }
         } else if (!strncmp(argv[i], "--set=", 6)) {
             if (lce_params_set(&p, argv[i] + 6, err, sizeof err) != LCE_OK) {
-                fprintf(stderr, "%s\n", err);
+                say(err);
                 return 2;
             }
         } else if (is_run && !strcmp(argv[i], "--out")) {
@@ -94,7 +104,7 @@ int main(int argc, char **argv)
         }
     }
     if (lce_params_validate(&p, err, sizeof err) != LCE_OK) {
-        fprintf(stderr, "%s\n", err);
+        say(err);
         return 2;
     }
     if (is_params) {
