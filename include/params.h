@@ -46,6 +46,7 @@ typedef struct {
     double probe_S;          /* probe cross-section for history columns [fraction of L] */
     /* discretization and solver */
     int n_s, n_z;            /* elements along S, layers through the thickness */
+    int quad_s;              /* cross-sections per element: 1 midpoint, 2 Gauss points */
     double mesh_grade;       /* element size ratio last/first (>= 1: finer at the clamp) */
     double dt;               /* fixed step, or largest step when adapt = on [s] */
     double dt_min;           /* smallest step before giving up [s] */

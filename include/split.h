@@ -33,7 +33,11 @@ typedef struct {
 typedef struct {
     const lce_params *p;
     int n_s, n_z;
-    int n_all;                /* cross-sections: n_s element midpoints + 1 probe */
+    int nq;                   /* cross-sections per element: 1 midpoint, 2 Gauss points */
+    int n_cs;                 /* nq * n_s cross-sections feeding the rod */
+    int n_all;                /* n_cs + 1 probe section (index n_cs) */
+    double *xi;               /* local coordinates of the cross-sections in an element */
+    double *th_nodes;         /* scratch: nodal angles [n_s+1] */
     int use_heat;             /* heat stage runs (effects != chemical) */
     double *S;                /* nodes [n_s+1] */
     double *S_cs;             /* cross-section positions [n_all] */
@@ -46,6 +50,7 @@ typedef struct {
     double *Js0, *Js1;        /* entering intensity */
     signed char *face0, *face1;
     double *eps_cs, *kap_cs;  /* strain moments per cross-section [n_all] */
+    double *eps_e, *kap_e;    /* their element averages, the rod's input [n_s] */
     double *lam_it, *kap_it;  /* rod stretch / curvature of the previous split iteration */
     double *y_new, *y_hist;   /* error-estimator vectors [ny], history [3*ny] */
     double *a_old;            /* accelerations at the start of the step [2*(n_s+1)] */

@@ -54,7 +54,7 @@ static const key_t_ KEYS[] = {
     D(tip_angle0, 0, -6.3, 6.3, 0), D(gravity, 0, -1e4, 1e4, 0), D(damping, 0, 0, 1e9, 0),
     D(t_end, 1, 0, 1e9, 1), D(dt_out, 0.05, 0, 1e9, 1), D(dt_shape, 0, 0, 1e9, 0),
     D(probe_S, 0.5, 0, 1, 0),
-    I(n_s, 40, 1, 100000), I(n_z, 16, 1, 10000), D(mesh_grade, 1, 1, 1e4, 0),
+    I(n_s, 40, 1, 100000), I(n_z, 16, 1, 10000), I(quad_s, 1, 1, 2), D(mesh_grade, 1, 1, 1e4, 0),
     D(dt, 0.05, 0, 1e6, 1), D(dt_min, 1e-9, 0, 1e3, 1), B(adapt, 1),
     D(rtol, 1e-4, 0, 1, 1), D(atol, 1e-8, 0, 1, 1),
     D(split_tol, 1e-6, 0, 1, 1), I(split_max, 30, 1, 10000),

@@ -42,18 +42,39 @@ void lce_split_free(lce_split *s)
     free(s->S); free(s->S_cs);
     free(s->theta0); free(s->theta1); free(s->Js0); free(s->Js1);
     free(s->face0); free(s->face1);
-    free(s->eps_cs); free(s->kap_cs); free(s->lam_it); free(s->kap_it);
+    free(s->eps_cs); free(s->kap_cs); free(s->eps_e); free(s->kap_e);
+    free(s->lam_it); free(s->kap_it); free(s->xi); free(s->th_nodes);
     free(s->y_new); free(s->y_hist); free(s->a_old);
     free(s);
 }
 
-/* theta at the cross-sections from the rod's nodal angles (linear in each element). */
-static void theta_sections(const lce_split *s, double *th)
+/* theta at the cross-sections from nodal angles tn (+ dt * om when om != NULL): theta
+ * is linear in each element (rod.h), cross-section q of element e sits at xi[q]. */
+static void theta_sections(const lce_split *s, const double *om, double dt, double *th)
 {
     const double *tn = s->rod->theta;
-    for (int e = 0; e < s->n_s; e++) th[e] = 0.5 * (tn[e] + tn[e + 1]);
+    double *t = s->th_nodes;
+    for (int i = 0; i <= s->n_s; i++) t[i] = om ? tn[i] + dt * om[i] : tn[i];
+    for (int e = 0; e < s->n_s; e++)
+        for (int q = 0; q < s->nq; q++)
+            th[s->nq * e + q] = (1.0 - s->xi[q]) * t[e] + s->xi[q] * t[e + 1];
     int e = s->probe_e;
-    th[s->n_s] = (1.0 - s->probe_xi) * tn[e] + s->probe_xi * tn[e + 1];
+    th[s->n_cs] = (1.0 - s->probe_xi) * t[e] + s->probe_xi * t[e + 1];
+}
+
+/* Element averages of the strain moments for the rod (eqs. 10-11): the mean over the
+ * element's cross-sections (midpoint rule for nq = 1, 2-point Gauss for nq = 2). */
+static void element_moments(lce_split *s)
+{
+    for (int e = 0; e < s->n_s; e++) {
+        double a = 0.0, b = 0.0;
+        for (int q = 0; q < s->nq; q++) {
+            a += s->eps_cs[s->nq * e + q];
+            b += s->kap_cs[s->nq * e + q];
+        }
+        s->eps_e[e] = a / s->nq;
+        s->kap_e[e] = b / s->nq;
+    }
 }
 
 lce_split *lce_split_alloc(const lce_params *p)
@@ -63,7 +84,9 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->p = p;
     int n = s->n_s = p->n_s;
     s->n_z = p->n_z;
-    s->n_all = n + 1;
+    s->nq = p->quad_s;
+    s->n_cs = s->nq * n;
+    s->n_all = s->n_cs + 1;
     s->use_heat = p->effects != LCE_FX_CHEMICAL;
     s->ny = 2 * n;
     size_t na = (size_t)s->n_all;
@@ -77,6 +100,10 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->face1 = calloc(na, 1);
     s->eps_cs = calloc(na, sizeof(double));
     s->kap_cs = calloc(na, sizeof(double));
+    s->eps_e = calloc((size_t)n, sizeof(double));
+    s->kap_e = calloc((size_t)n, sizeof(double));
+    s->xi = calloc(2, sizeof(double));
+    s->th_nodes = calloc((size_t)n + 1, sizeof(double));
     s->lam_it = calloc((size_t)n, sizeof(double));
     s->kap_it = calloc((size_t)n, sizeof(double));
     s->y_new = calloc((size_t)s->ny, sizeof(double));
@@ -84,10 +111,14 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
     if (!s->S || !s->S_cs || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
         !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
-        !s->y_hist || !s->a_old)
+        !s->y_hist || !s->a_old || !s->eps_e || !s->kap_e || !s->xi || !s->th_nodes)
         goto fail;
     if (lce_mesh_build(p, s->S) != LCE_OK) goto fail;
-    for (int e = 0; e < n; e++) s->S_cs[e] = 0.5 * (s->S[e] + s->S[e + 1]);
+    if (s->nq == 1) s->xi[0] = 0.5;
+    else { s->xi[0] = 0.5 - 0.5 / sqrt(3.0); s->xi[1] = 0.5 + 0.5 / sqrt(3.0); }
+    for (int e = 0; e < n; e++)
+        for (int q = 0; q < s->nq; q++)
+            s->S_cs[s->nq * e + q] = s->S[e] + s->xi[q] * (s->S[e + 1] - s->S[e]);
     double sp = p->probe_S * p->L;
     int pe = 0;
     while (pe < n - 1 && s->S[pe + 1] < sp) pe++;
@@ -95,12 +126,12 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->probe_xi = (sp - s->S[pe]) / (s->S[pe + 1] - s->S[pe]);
     if (s->probe_xi < 0) s->probe_xi = 0;
     if (s->probe_xi > 1) s->probe_xi = 1;
-    s->S_cs[n] = sp;
+    s->S_cs[s->n_cs] = sp;
     s->ph = lce_photo_alloc(p, s->n_all);
     s->rod = lce_rod_alloc(p, s->S, n);
     if (!s->ph || !s->rod) goto fail;
     if (s->use_heat && !(s->ht = lce_heat_alloc(p, s->n_all))) goto fail;
-    theta_sections(s, s->theta0);
+    theta_sections(s, NULL, 0.0, s->theta0);
     for (int e = 0; e < n; e++) {
         s->lam_it[e] = s->rod->stretch[e];
         s->kap_it[e] = s->rod->kappa[e];
@@ -136,12 +167,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
     double t0;
     lce_light_surface(p, jbar, na, s->S_cs, s->theta0, s->Js0, s->face0);
     /* first guess of theta(t+dt): the rod's angular velocity, or the previous step's trend */
-    theta_sections(s, s->theta1);
-    if (p->inertia) {
-        const double *om = s->rod->omega;
-        for (int e = 0; e < n; e++) s->theta1[e] += 0.5 * dt * (om[e] + om[e + 1]);
-        s->theta1[n] += dt * ((1.0 - s->probe_xi) * om[s->probe_e] + s->probe_xi * om[s->probe_e + 1]);
-    }
+    theta_sections(s, p->inertia ? s->rod->omega : NULL, dt, s->theta1);
     double kscale = 1.0 / p->L;
     int it;
     int converged = 0;
@@ -164,7 +190,8 @@ int lce_split_step(lce_split *s, double dt, int restart)
         if (!all_finite(s->eps_cs, na) || !all_finite(s->kap_cs, na))
             return fail_at(s, "strain moments", dt, NAN, LCE_ENAN);
         t0 = now();
-        rc = lce_rod_step(s->rod, dt, s->eps_cs, s->kap_cs);
+        element_moments(s);
+        rc = lce_rod_step(s->rod, dt, s->eps_e, s->kap_e);
         s->st.t_rod += now() - t0;
         s->st.newton_iters += s->rod->newton_iters;
         if (rc != LCE_OK) return fail_at(s, "rod", dt, s->rod->residual, rc);
@@ -180,7 +207,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
         }
         double thmax = 1.0;
         double *th_new = s->Js1; /* reuse as scratch: recomputed at the next iteration */
-        theta_sections(s, th_new);
+        theta_sections(s, NULL, 0.0, th_new);
         for (int i = 0; i < na; i++) {
             if (fabs(th_new[i] - s->theta1[i]) > dth) dth = fabs(th_new[i] - s->theta1[i]);
             if (fabs(th_new[i]) > thmax) thmax = fabs(th_new[i]);
@@ -210,7 +237,7 @@ void lce_split_accept(lce_split *s, double dt)
         s->a_old[2 * i + 1] = s->rod->ay[i];
     }
     lce_rod_accept(s->rod);
-    theta_sections(s, s->theta0);
+    theta_sections(s, NULL, 0.0, s->theta0);
     s->t += dt;
     s->dt_prev = dt;
     s->st.steps++;
@@ -222,8 +249,8 @@ void lce_split_accept(lce_split *s, double dt)
 static void est_vector(const lce_split *s, double *y)
 {
     for (int e = 0; e < s->n_s; e++) {
-        y[2 * e] = s->eps_cs[e];
-        y[2 * e + 1] = s->kap_cs[e] * 0.5 * s->p->h;
+        y[2 * e] = s->eps_e[e];
+        y[2 * e + 1] = s->kap_e[e] * 0.5 * s->p->h;
     }
 }
 
@@ -287,34 +314,34 @@ static void history_row(const lce_split *s, lce_table *tb, double dt)
 {
     const lce_params *p = s->p;
     const lce_rod *r = s->rod;
-    const int n = s->n_s, nz = s->n_z;
+    const int n = s->n_s, nz = s->n_z, nq = s->nq, pc = s->n_cs; /* pc: the probe section */
     const double *nc = s->ph->nc0;
     const double *T = s->ht ? s->ht->T0 : NULL;
     double ncv = 0.0, tmax = T ? -INFINITY : NAN;
-    for (int e = 0; e < n; e++) {
+    for (int c = 0; c < s->n_cs; c++) { /* volume mean with the element quadrature */
         double m = 0.0;
-        for (int j = 0; j < nz; j++) m += nc[e * nz + j];
-        ncv += m / nz * (s->S[e + 1] - s->S[e]);
+        for (int j = 0; j < nz; j++) m += nc[(size_t)c * nz + j];
+        ncv += m / nz * (s->S[c / nq + 1] - s->S[c / nq]) / nq;
     }
     if (T)
-        for (int i = 0; i < n * nz; i++) tmax = fmax(tmax, T[i]);
-    const double *ncp = nc + (size_t)n * nz;
+        for (int i = 0; i < s->n_cs * nz; i++) tmax = fmax(tmax, T[i]);
+    const double *ncp = nc + (size_t)pc * nz;
+    const double *Tp = T ? T + (size_t)pc * nz : NULL;
     double ncm = 0.0, tm = NAN;
     for (int j = 0; j < nz; j++) ncm += ncp[j];
     ncm /= nz;
-    if (T) {
+    if (Tp) {
         tm = 0.0;
-        for (int j = 0; j < nz; j++) tm += T[(size_t)n * nz + j];
+        for (int j = 0; j < nz; j++) tm += Tp[j];
         tm /= nz;
     }
     /* eps_p top layer minus bottom layer at the probe (Fig. 5d) */
     double dep = 0.0;
     if (p->effects != LCE_FX_THERMAL) dep += -p->C_ch * (ncp[nz - 1] - ncp[0]);
-    if (T && p->effects != LCE_FX_CHEMICAL)
-        dep += -p->C_th * (T[(size_t)n * nz + nz - 1] - T[(size_t)n * nz]);
+    if (Tp && p->effects != LCE_FX_CHEMICAL) dep += -p->C_th * (Tp[nz - 1] - Tp[0]);
     double v[NHIST] = {s->t, r->x[n], r->y[n], r->fx[0] / lce_area(p), ncv / p->L, tmax,
                        r->E_kin, r->E_el, r->E_kin + r->E_el + r->E_grav, r->theta[n],
-                       ncm, tm, dep, s->kap_cs[n], dt, (double)s->last_split_iters};
+                       ncm, tm, dep, s->kap_cs[pc], dt, (double)s->last_split_iters};
     lce_table_row(tb, v);
 }
 
@@ -326,8 +353,8 @@ static void shape_rows(const lce_split *s, lce_table *sh, lce_table *pr)
         lce_table_row(sh, v);
     }
     const int nz = s->n_z;
-    const double *ncp = s->ph->nc0 + (size_t)s->n_s * nz;
-    const double *Tp = s->ht ? s->ht->T0 + (size_t)s->n_s * nz : NULL;
+    const double *ncp = s->ph->nc0 + (size_t)s->n_cs * nz;
+    const double *Tp = s->ht ? s->ht->T0 + (size_t)s->n_cs * nz : NULL;
     double dz = s->p->h / nz;
     for (int j = 0; j < nz; j++) {
         double v[4] = {s->t, -0.5 * s->p->h + (j + 0.5) * dz, ncp[j], Tp ? Tp[j] : NAN};
@@ -470,7 +497,7 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
     put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"
                                : p->effects == LCE_FX_CHEMICAL ? "chemical" : "thermal");
-    put(buf, len, &o, "cross_sections\t%d\n", s->n_all);
+    put(buf, len, &o, "cross_sections\t%d (%d per element + 1 probe)\n", s->n_all, s->nq);
     put(buf, len, &o, "probe_element\t%d\n", s->probe_e);
     put(buf, len, &o, "h_first_element\t%.17g\n", s->S[1] - s->S[0]);
     put(buf, len, &o, "h_last_element\t%.17g\n", s->S[s->n_s] - s->S[s->n_s - 1]);
