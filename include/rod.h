@@ -34,8 +34,19 @@ typedef struct {
     int load_substeps;          /* load increments the last step needed (1: none) */
     int n_hist;                 /* residual norms of the last Newton solve: */
     double res_hist[LCE_ROD_HIST]; /* res_hist[k] at iterate k (scaled, max norm) */
+    long n_factor, n_solve;     /* band LU factorizations and solves over the run */
+    const char *method;         /* name of the step method chosen at alloc (see below) */
+    int true_newton;            /* option: 1 = refactor at every Newton iterate (tests);
+                                 * 0 (default) = reuse the LU while it contracts */
     void *priv;                 /* private: start-of-step state, band matrix, scratch */
 } lce_rod;
+
+/* Step methods (a method table in rod.c, selected once at alloc):
+ *   LCE_ROD_EXACT_CF  quasi-static, clamped-free, no gravity: f = 0 by statics, the
+ *                     discrete solution in closed form (no Newton, no LU);
+ *   LCE_ROD_STATIC    quasi-static Newton on the equilibrium equations;
+ *   LCE_ROD_NEWMARK   energy-conserving Newmark step (inertia = on). */
+typedef enum { LCE_ROD_AUTO = 0, LCE_ROD_EXACT_CF, LCE_ROD_STATIC, LCE_ROD_NEWMARK } lce_rod_method;
 
 /* Allocate for the mesh S[0..n_s] (S[0] = 0, S[n_s] = L, increasing).  The initial state
  * is at rest: straight, or the uniform-curvature arc of tip_angle0 (SCENES.md; ignored
@@ -54,6 +65,12 @@ void lce_rod_free(lce_rod *r);
  * state.  LCE_OK, LCE_ENEWTON, LCE_ENAN or LCE_ELAPACK (state then unspecified until
  * the next call). */
 int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s);
+
+/* Override the method chosen at alloc (tests: compare the closed form with Newton).
+ * LCE_ROD_AUTO restores the default.  LCE_EARG if the method does not fit the scene
+ * (EXACT_CF needs quasi-static clamped-free without gravity, NEWMARK inertia = on,
+ * STATIC inertia = off).  Call between steps. */
+int lce_rod_set_method(lce_rod *r, lce_rod_method m);
 
 /* Accept the step: the computed state becomes the start of the next one. */
 void lce_rod_accept(lce_rod *r);

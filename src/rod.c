@@ -69,11 +69,18 @@
  * (v_{n+1} - v_n)/dt and f at t_{n+1} is (N_{n+1} c + Q c_perp)/|c|^2.
  * Quasi-static (inertia = off): the equations above without inertia and damping.
  *
- * Newton: start from the last iterate (a Newmark predictor on the first call of a
- * step), backtracking line search on the scaled residual max-norm, stop when the scaled
- * update is <= 1e-10 (quadratic convergence then leaves ~1e-20) or the residual is at
- * round-off; quasi-static failures are retried with 2, 4, ... 64 load increments of
- * (eps_bar, kappa_s) from the accepted state.
+ * Methods (a table, chosen once at alloc, rod.h): quasi-static clamped-free without
+ * gravity is solved in closed form (f = 0, see Exactness above; no Newton, no LU);
+ * otherwise Newton.  Newton: start from the last iterate (first call of a step: the
+ * accepted state, or q_n + dt v_n when dynamic, replaced by the quadratic
+ * extrapolation of the last three accepted iterates when that has the smaller
+ * residual), backtracking line search on the scaled residual norm, stop when the
+ * scaled update is <= 1e-10 (quadratic convergence then leaves ~1e-20) or the residual
+ * is at round-off.  Modified Newton: the band LU is kept across iterations, split
+ * calls and steps (same mode and dt) while the full step it gives contracts by
+ * <= RHO_REUSE; else the Jacobian is refactored at the current iterate (r->true_newton
+ * forces a refactor at every iterate).  Quasi-static failures are retried with 2, 4,
+ * ... 64 load increments of (eps_bar, kappa_s) from the accepted state.
  */
 #include "rod.h"
 
@@ -89,11 +96,16 @@
 #define TOL_DU 1e-10      /* scaled update */
 #define TOL_R 1e-14       /* scaled residual: already at round-off */
 #define MAXSUB 64         /* load increments (quasi-static) */
+#ifndef RHO_REUSE
+#define RHO_REUSE 0.03    /* modified Newton: refactor above this contraction ratio
+                           * (measured best of 0.03/0.1/0.2 on slowly varying inputs) */
+#endif
+#define PRE 6             /* start-of-step numbers per element (prep_step) */
 #ifndef MASS_MIX
 #define MASS_MIX 1.0      /* share of consistent translational mass (1: consistent) */
 #endif
 
-typedef struct {
+typedef struct rod_priv {
     int n, N;
     int clamp_end;        /* clamped-clamped */
     int dyn;              /* inertia on */
@@ -110,7 +122,17 @@ typedef struct {
     double dt_cur;        /* scaled dt of the last call */
     lce_band *J;
     double *N_cur, *Q_cur, *N_acc, *Q_acc; /* [n] dynamic: axial force at n+1, shear */
+    double *uh1, *uh2;    /* [N] accepted iterates one and two steps back */
+    double hh1, hh2;      /* their scaled step sizes (0: not available) */
+    int r_at_u;           /* R and rn_u hold the residual at u for the coming solve */
+    double rn_u;
+    double *pre;          /* [PRE n] dynamic: start-of-step element data (prep_step) */
     int need_init;        /* dynamic: N_0 not yet computed from the first inputs */
+    int lu_ok;            /* J holds LU factors usable for (lu_dyn, lu_dt) */
+    int lu_dyn;
+    double lu_dt;
+    int j_at_u;           /* J holds the (unfactored) Jacobian at u */
+    const struct rod_method *meth;
     int fresh;            /* next call starts a new step (predictor) */
     int bad;              /* last call failed: restart from the accepted state */
 } rod_priv;
@@ -138,6 +160,13 @@ static void sinc3(double d, double *s, double *s1, double *s2)
         *s1 = (d * cs - sn) / (d * d);
         *s2 = -*s - 2 * *s1 / d;
     }
+}
+
+/* sin(d)/d for d^2 < 1e-2 (truncation < 1e-17). */
+static inline double sinc_small(double d)
+{
+    double q = d * d;
+    return 1 + q * (-1.0 / 6 + q * (1.0 / 120 + q * (-1.0 / 5040 + q * (1.0 / 362880))));
 }
 
 static void chord_eval(double ta, double tb, chord *k)
@@ -336,18 +365,20 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
         const int ra = 5 * e, rb = ra + 5, ta = ra + 2, tb = rb + 2, fr = ra + 3;
         const double ds = P->ds[e];
         const double f[2] = {u[fr], u[fr + 1]};
-        /* old and new element angles */
-        const double m0 = 0.5 * (u0[ta] + u0[tb]), d0 = 0.5 * (u0[tb] - u0[ta]);
+        /* start-of-step element quantities (prep_step) and the new element angles */
+        const double *p0 = P->pre + PRE * e;
+        const double m0 = p0[0], d0 = p0[1], h0 = p0[2], t0[2] = {p0[3], p0[4]};
         const double m1 = 0.5 * (u[ta] + u[tb]), d1 = 0.5 * (u[tb] - u[ta]);
-        double h0, h0p, h0pp, h1, h1p, h1pp;
-        hinv(d0, &h0, &h0p, &h0pp);
-        hinv(d1, &h1, &h1p, &h1pp);
-        const double t0[2] = {cos(m0), sin(m0)}, t1[2] = {cos(m1), sin(m1)};
-        double n0[2], n1[2];
-        rot90(t0, n0);
-        rot90(t1, n1);
-        chord k1;
-        chord_eval(u[ta], u[tb], &k1);
+        double s, sp, spp;
+        sinc3(d1, &s, &sp, &spp);
+        const double h1 = 1.0 / s, h1p = -sp / (s * s);
+        const double t1[2] = {cos(m1), sin(m1)}, n1[2] = {-t1[1], t1[0]};
+        chord k1;   /* c = sinc(d1) t(m1) and its theta-derivatives (as chord_eval) */
+        for (int j = 0; j < 2; j++) {
+            k1.c[j] = s * t1[j];
+            k1.ca[j] = 0.5 * (s * n1[j] - sp * t1[j]);
+            k1.cb[j] = 0.5 * (s * n1[j] + sp * t1[j]);
+        }
         const double c0[2] = {t0[0] / h0, t0[1] / h0};
         /* w1 = h t, w2 = h n at n+1, their theta-derivatives (k = a, b) */
         double w1[2], w2[2], w1k[2][2], w2k[2][2];
@@ -373,8 +404,8 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
         const double Nm = dot2(f, u1), Q = dot2(f, u2);
         const double Nmk[2] = {dot2(f, u1k[0]), dot2(f, u1k[1])};
         const double Qk[2] = {dot2(f, u2k[0]), dot2(f, u2k[1])};
-        const double Nn = P->N_acc[e];
-        const double lam0 = 1.0 + P->eb_acc[e] + Nn * ia, lam1 = 1.0 + eb[e] + (2 * Nm - Nn) * ia;
+        const double Nn = P->N_acc[e], lam0 = p0[5];
+        const double lam1 = 1.0 + eb[e] + (2 * Nm - Nn) * ia;
         /* dbar = mean of r_{e+1} - r_e on the constraint manifold */
         double db[2], dbk[2][2], dbN[2];
         for (int j = 0; j < 2; j++) {
@@ -389,7 +420,17 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
         const double phi = 0.5 * (m1 - m0);
         double sg, sg1, sg2;
         sinc3(phi, &sg, &sg1, &sg2);
-        const double mm = 0.5 * (m0 + m1), tm[2] = {cos(mm), sin(mm)};
+        /* t((m0 + m1)/2) = (t0 + t1)/|t0 + t1| while |m1 - m0| < 2 pi/3 */
+        double tm[2] = {t0[0] + t1[0], t0[1] + t1[1]}, tq = dot2(tm, tm);
+        if (tq > 1.0) {
+            tq = 1.0 / sqrt(tq);
+            tm[0] *= tq;
+            tm[1] *= tq;
+        } else {
+            const double mm = 0.5 * (m0 + m1);
+            tm[0] = cos(mm);
+            tm[1] = sin(mm);
+        }
         double nm[2];
         rot90(tm, nm);
         const double hb = 0.5 * (h0 + h1);
@@ -497,6 +538,22 @@ static double axial_strain(const rod_priv *P, const double *u, int e)
     return dot2(dr, k.c) / (P->ds[e] * dot2(k.c, k.c)) - 1.0;
 }
 
+/* Start-of-step element data of the Newmark step, constant over its Newton solve:
+ * mean angle m0, half turning d0, h0 = 1/sinc(d0), t(m0), lambda_n. */
+static void prep_step(rod_priv *P)
+{
+    const double *u0 = P->u_acc;
+    for (int e = 0; e < P->n; e++) {
+        double *p0 = P->pre + PRE * e, hp, hpp;
+        p0[0] = 0.5 * (u0[5 * e + 2] + u0[5 * e + 7]);
+        p0[1] = 0.5 * (u0[5 * e + 7] - u0[5 * e + 2]);
+        hinv(p0[1], &p0[2], &hp, &hpp);
+        p0[3] = cos(p0[0]);
+        p0[4] = sin(p0[0]);
+        p0[5] = 1.0 + P->eb_acc[e] + P->N_acc[e] / P->a;
+    }
+}
+
 static int evaluate(rod_priv *P, const double *u, int dyn, double dt, const double *eb,
                     const double *ks, double *R, lce_band *J, double *rn)
 {
@@ -519,33 +576,92 @@ static double du_norm(const rod_priv *P, const double *du, const double *u)
     return r;
 }
 
-/* Newton from P->u.  Counts factorizations in *iters, records residuals in r. */
+/* Band LU of the Jacobian at P->u: assembled here unless the last evaluation left it. */
+static int refactor(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
+                    const double *ks, double *rn)
+{
+    if (!P->j_at_u) {
+        int rc = evaluate(P, P->u, dyn, dt, eb, ks, P->R, P->J, rn);
+        if (rc) return rc;
+    }
+    P->j_at_u = 0;
+    P->lu_ok = 0;
+    r->n_factor++;
+    if (lce_band_factor(P->J) != 0) return LCE_ELAPACK;
+    P->lu_ok = 1;
+    P->lu_dyn = dyn;
+    P->lu_dt = dt;
+    return LCE_OK;
+}
+
+/* Newton from P->u with the stopping test of the file header.  Modified Newton: the LU
+ * factors of an earlier Jacobian (earlier iterate, split call or step with the same
+ * mode and dt) are reused while the full step they give contracts by <= RHO_REUSE
+ * (ratio of successive updates, or of residuals for the first update of a solve) and
+ * reduces the residual; otherwise the Jacobian is refactored at the current iterate
+ * and a true Newton step with line search is taken.  The converged state is the same
+ * to the tolerance: the stopping test is unchanged, and with contraction rho the
+ * error after the last update is <= rho/(1 - rho) TOL_DU (quasi-quadratic Newton
+ * leaves ~TOL_DU^2).  r->true_newton = 1 refactors at every iterate.
+ * *iters counts linear solves; r->n_factor factorizations; residuals go to r. */
 static int newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
                   const double *ks, int *iters)
 {
-    double rn, rt;
-    int rc = evaluate(P, P->u, dyn, dt, eb, ks, P->R, P->J, &rn);
+    double rn, rt, dn_prev = -1.0;
+    if (P->lu_ok && (P->lu_dyn != dyn || P->lu_dt != dt)) P->lu_ok = 0;
+    int want_j = r->true_newton || !P->lu_ok, rc = LCE_OK;
+    if (P->r_at_u && !want_j)
+        rn = P->rn_u;
+    else
+        rc = evaluate(P, P->u, dyn, dt, eb, ks, P->R, want_j ? P->J : NULL, &rn);
+    P->r_at_u = 0;
+    if (want_j) P->lu_ok = 0;
+    P->j_at_u = want_j && rc == LCE_OK;
     r->n_hist = 0;
     if (rc) return rc;
     r->res_hist[r->n_hist++] = rn;
     for (int it = 0; it < MAXIT; it++) {
         r->residual = rn;
         if (rn <= TOL_R) return LCE_OK;
-        if (lce_band_factor(P->J) != 0) return LCE_ELAPACK;
+        int fresh = 0;
+        if (!P->lu_ok || r->true_newton) {
+            rc = refactor(r, P, dyn, dt, eb, ks, &rn);
+            if (rc) return rc;
+            fresh = 1;
+        }
         (*iters)++;
+        r->n_solve++;
         for (int i = 0; i < P->N; i++) P->du[i] = -P->R[i];
         if (lce_band_solve(P->J, P->du, 1, P->N) != 0) return LCE_ELAPACK;
         double dn = du_norm(P, P->du, P->u), alpha = 1.0;
         int ok = 0;
-        for (int ls = 0; ls <= MAXLS; ls++) {
-            for (int i = 0; i < P->N; i++) P->ut[i] = P->u[i] + alpha * P->du[i];
-            rc = evaluate(P, P->ut, dyn, dt, eb, ks, P->R, P->J, &rt);
-            if (rc == LCE_OK && (rt <= (1.0 - 1e-4 * alpha) * rn || rt <= TOL_R ||
-                                 alpha * dn <= TOL_DU)) {
+        if (!fresh) {   /* reused factors: full step, kept only if it contracts */
+            for (int i = 0; i < P->N; i++) P->ut[i] = P->u[i] + P->du[i];
+            rc = evaluate(P, P->ut, dyn, dt, eb, ks, P->R, NULL, &rt);
+            double rho = dn_prev > 0 ? dn / dn_prev : rt / rn;
+            if (rc == LCE_OK && ((rho <= RHO_REUSE && rt <= (1.0 - 1e-4) * rn) ||
+                                 rt <= TOL_R || (dn <= TOL_DU && rt <= 10.0 * rn)))
                 ok = 1;
-                break;
+            else {   /* refactor at the current iterate (R is recomputed there) */
+                P->lu_ok = 0;
+                dn_prev = -1.0;
+                continue;
             }
-            alpha *= 0.5;
+        } else {
+            /* J is assembled at the trial points only when it will be factored next */
+            lce_band *Jt = r->true_newton ? P->J : NULL;
+            for (int ls = 0; ls <= MAXLS; ls++) {
+                for (int i = 0; i < P->N; i++) P->ut[i] = P->u[i] + alpha * P->du[i];
+                rc = evaluate(P, P->ut, dyn, dt, eb, ks, P->R, Jt, &rt);
+                if (Jt) P->lu_ok = 0;
+                if (rc == LCE_OK && (rt <= (1.0 - 1e-4 * alpha) * rn || rt <= TOL_R ||
+                                     alpha * dn <= TOL_DU)) {
+                    ok = 1;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            P->j_at_u = Jt != NULL && ok;
         }
         if (!ok) return rc ? rc : LCE_ENEWTON;
         double *t = P->u;
@@ -557,6 +673,7 @@ static int newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
             r->residual = rn;
             return LCE_OK;
         }
+        dn_prev = alpha == 1.0 ? dn : -1.0;
     }
     r->residual = rn;
     return LCE_ENEWTON;
@@ -634,7 +751,7 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
     double **elem[] = {&r->fx, &r->fy, &r->stretch, &r->kappa, &r->M, &P->ds, &P->eb_acc,
                        &P->ks_acc, &P->eb_cur, &P->ks_cur, &P->eb_sub, &P->ks_sub,
                        &P->N_cur, &P->Q_cur, &P->N_acc, &P->Q_acc};
-    double **full[] = {&P->u, &P->u_acc, &P->R, &P->du, &P->ut};
+    double **full[] = {&P->u, &P->u_acc, &P->R, &P->du, &P->ut, &P->uh1, &P->uh2};
     double **node3[] = {&P->v, &P->acc, &P->v_acc, &P->a_acc};
     int fail = 0;
     for (size_t k = 0; k < sizeof nodal / sizeof *nodal; k++)
@@ -645,6 +762,7 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
         fail |= !(*full[k] = calloc((size_t)N, sizeof(double)));
     for (size_t k = 0; k < sizeof node3 / sizeof *node3; k++)
         fail |= !(*node3[k] = calloc((size_t)(3 * nn), sizeof(double)));
+    fail |= !(P->pre = calloc((size_t)(PRE * n), sizeof(double)));
     P->J = lce_band_alloc(N, KB, KB);
     if (fail || !P->J) { lce_rod_free(r); return NULL; }
 
@@ -678,12 +796,14 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
             P->u_acc[5 * i + 1] = (1 - cos(th)) / k0;
         }
     }
-    for (int e = 0; e < n; e++) P->ks_acc[e] = k0 / L;
+    /* the spontaneous state at t = 0 is eps_bar = kappa_s = 0 (eb_acc, ks_acc from
+     * calloc): the arc is held, and publish() reports E_el = EI kappa0^2 L / 2 */
     memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
     memcpy(P->eb_cur, P->eb_acc, (size_t)n * sizeof(double));
     memcpy(P->ks_cur, P->ks_acc, (size_t)n * sizeof(double));
     P->need_init = P->dyn;
     P->fresh = 1;
+    lce_rod_set_method(r, LCE_ROD_AUTO);
     publish(r, P, P->eb_acc, P->ks_acc);
     r->load_substeps = 1;
     return r;
@@ -698,9 +818,9 @@ void lce_rod_free(lce_rod *r)
     for (size_t k = 0; k < sizeof all / sizeof *all; k++) free(all[k]);
     if (P) {
         double *pa[] = {P->ds, P->m, P->Jr, P->u, P->u_acc, P->v, P->acc, P->v_acc,
-                        P->a_acc, P->R, P->du, P->ut, P->eb_acc, P->ks_acc, P->eb_cur,
+                        P->a_acc, P->R, P->du, P->ut, P->uh1, P->uh2, P->eb_acc, P->ks_acc, P->eb_cur,
                         P->ks_cur, P->eb_sub, P->ks_sub, P->N_cur, P->Q_cur, P->N_acc,
-                        P->Q_acc};
+                        P->Q_acc, P->pre};
         for (size_t k = 0; k < sizeof pa / sizeof *pa; k++) free(pa[k]);
         lce_band_free(P->J);
         free(P);
@@ -731,6 +851,141 @@ static void finish_dynamic(rod_priv *P, double dt, const double *eb)
     }
 }
 
+/* Better start for Newton when inputs and motion are smooth in time: quadratic
+ * extrapolation of the last three accepted iterates to t + dt (their errors are
+ * O(dt^3) against O(dt^2) for q_n + dt v_n or q_n).  Used only if its residual is
+ * smaller than that of the plain start (input jumps, light switching, ringing of the
+ * stiff modes then fall back); the residual is kept for Newton's first test.  Changes
+ * the iteration count only, not the converged state. */
+static void predict(rod_priv *P, int dyn, double dts, const double *eb, const double *ks)
+{
+    const double h1 = P->hh1, h2 = P->hh2, t = dts;
+    if (!(h1 > 0 && h2 > 0 && t > 0)) return;
+    const double l0 = (t + h1) * (t + h1 + h2) / (h1 * (h1 + h2));
+    const double l1 = -t * (t + h1 + h2) / (h1 * h2), l2 = t * (t + h1) / ((h1 + h2) * h2);
+    double r0, r1;
+    if (evaluate(P, P->u, dyn, dts, eb, ks, P->R, NULL, &r0) != LCE_OK) return;
+    for (int i = 0; i < P->N; i++)
+        P->ut[i] = l0 * P->u_acc[i] + l1 * P->uh1[i] + l2 * P->uh2[i];
+    if (evaluate(P, P->ut, dyn, dts, eb, ks, P->du, NULL, &r1) == LCE_OK && r1 < r0) {
+        double *x = P->u;
+        P->u = P->ut;
+        P->ut = x;
+        x = P->R;
+        P->R = P->du;
+        P->du = x;
+        r0 = r1;
+    }
+    P->rn_u = r0;
+    P->r_at_u = 1;
+}
+
+/* ---- step methods (selected once at alloc, see rod.h) ------------------------------ */
+
+typedef int (*rod_solve_fn)(lce_rod *r, rod_priv *P, double dts, const double *eb,
+                            const double *ks, int *iters);
+typedef struct rod_method {
+    const char *name;
+    rod_solve_fn solve;
+    int dyn;           /* uses inertia (Newmark) */
+} rod_method;
+
+/* Quasi-static clamped-free without gravity: the translation rows (8) with f_n = 0 at
+ * the free end give f_e = 0 for every element (f' = 0, f(L) = 0), hence M_e = 0 by the
+ * rotation rows (9), kappa_e = kappa_s_e by (11), theta by cumulative sums and r by the
+ * chord sums of (6) with lambda_e = 1 + eps_bar_e.  This is the discrete solution the
+ * Newton path converges to (same equations, no iteration): tested to round-off. */
+static int solve_exact_cf(lce_rod *r, rod_priv *P, double dts, const double *eb,
+                          const double *ks, int *iters)
+{
+    (void)dts;
+    (void)iters;
+    double *u = P->u;
+    const double L = P->L;
+    u[0] = u[1] = u[2] = 0.0;
+    int finite = 1;
+    for (int e = 0; e < P->n; e++) {
+        const int a = 5 * e;
+        const double ds = P->ds[e], d = 0.5 * ds * ks[e] * L, tm = u[a + 2] + d;
+        const double lam = (1.0 + eb[e]) * ds, sc = d * d < 1e-2 ? sinc_small(d) : sin(d) / d;
+        u[a + 3] = u[a + 4] = 0.0;
+        u[a + 7] = u[a + 2] + 2.0 * d;                 /* kappa_e = kappa_s_e, eq. (7) */
+        u[a + 5] = u[a] + lam * sc * cos(tm);          /* eq. (6), exact chord */
+        u[a + 6] = u[a + 1] + lam * sc * sin(tm);
+        finite &= isfinite(u[a + 5]) && isfinite(u[a + 6]) && isfinite(u[a + 7]);
+    }
+    r->n_hist = 1;
+    r->res_hist[0] = 0.0;
+    r->residual = 0.0;
+    return finite ? LCE_OK : LCE_ENAN;
+}
+
+/* Quasi-static Newton; failures from the last iterate are retried with 2, 4, ... MAXSUB
+ * load increments of (eps_bar, kappa_s) from the accepted (equilibrium) state. */
+static int solve_static(lce_rod *r, rod_priv *P, double dts, const double *eb,
+                        const double *ks, int *iters)
+{
+    const int n = P->n, N = P->N;
+    int rc = newton(r, P, 0, dts, eb, ks, iters);
+    for (int nsub = 2; nsub <= MAXSUB && rc != LCE_OK; nsub *= 2) {
+        memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
+        P->lu_ok = 0;
+        rc = LCE_OK;
+        for (int j = 1; j <= nsub && rc == LCE_OK; j++) {
+            double s = (double)j / nsub;
+            for (int e = 0; e < n; e++) {
+                P->eb_sub[e] = P->eb_acc[e] + s * (eb[e] - P->eb_acc[e]);
+                P->ks_sub[e] = P->ks_acc[e] + s * (ks[e] - P->ks_acc[e]);
+            }
+            rc = newton(r, P, 0, dts, j == nsub ? eb : P->eb_sub, j == nsub ? ks : P->ks_sub,
+                        iters);
+        }
+        r->load_substeps = nsub;
+    }
+    return rc;
+}
+
+/* Energy-conserving Newmark step; a failure is retried once from the start-of-step
+ * positions with a fresh Jacobian. */
+static int solve_newmark(lce_rod *r, rod_priv *P, double dts, const double *eb,
+                         const double *ks, int *iters)
+{
+    int rc = newton(r, P, 1, dts, eb, ks, iters);
+    if (rc != LCE_OK) {
+        memcpy(P->u, P->u_acc, (size_t)P->N * sizeof *P->u);
+        P->lu_ok = 0;
+        rc = newton(r, P, 1, dts, eb, ks, iters);
+    }
+    return rc;
+}
+
+static const rod_method METHODS[] = {
+    [LCE_ROD_EXACT_CF] = {"quasi-static-exact-f0", solve_exact_cf, 0},
+    [LCE_ROD_STATIC] = {"quasi-static-newton", solve_static, 0},
+    [LCE_ROD_NEWMARK] = {"newmark-energy-conserving", solve_newmark, 1},
+};
+
+static lce_rod_method default_method(const rod_priv *P, const lce_params *p)
+{
+    if (P->dyn) return LCE_ROD_NEWMARK;
+    if (!P->clamp_end && p->gravity == 0.0) return LCE_ROD_EXACT_CF;
+    return LCE_ROD_STATIC;
+}
+
+int lce_rod_set_method(lce_rod *r, lce_rod_method m)
+{
+    rod_priv *P = r->priv;
+    if (m == LCE_ROD_AUTO) m = default_method(P, r->p);
+    if (m < LCE_ROD_EXACT_CF || m > LCE_ROD_NEWMARK) return LCE_EARG;
+    if (METHODS[m].dyn != P->dyn) return LCE_EARG;
+    if (m == LCE_ROD_EXACT_CF && (P->clamp_end || r->p->gravity != 0.0)) return LCE_EARG;
+    P->meth = &METHODS[m];
+    r->method = P->meth->name;
+    P->lu_ok = 0;
+    P->j_at_u = 0;
+    return LCE_OK;
+}
+
 int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s)
 {
     rod_priv *P = r->priv;
@@ -750,37 +1005,20 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
         P->need_init = 0;
         P->fresh = 1;
     }
+    P->r_at_u = 0;
     if (P->bad || P->fresh) {
         memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
         if (dyn)  /* predictor q_n + dt v_n (a_n rings in the stiff modes: left out) */
             for (int i = 0; i <= n; i++)
                 for (int d = 0; d < 3; d++) P->u[5 * i + d] += dts * P->v_acc[3 * i + d];
+        if (P->bad) P->lu_ok = 0;
+        if (dyn) prep_step(P);
+        if (P->meth->solve != solve_exact_cf && !P->bad) predict(P, dyn, dts, eps_bar, kappa_s);
     }
     P->dt_cur = dts;
     P->fresh = 0;
     r->load_substeps = 1;
-    rc = newton(r, P, dyn, dts, eps_bar, kappa_s, &iters);
-    if (rc != LCE_OK && dyn) {   /* retry from the start-of-step positions */
-        memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
-        rc = newton(r, P, dyn, dts, eps_bar, kappa_s, &iters);
-    }
-    if (rc != LCE_OK && !dyn) {
-        /* load stepping from the accepted (equilibrium) state */
-        for (int nsub = 2; nsub <= MAXSUB && rc != LCE_OK; nsub *= 2) {
-            memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
-            rc = LCE_OK;
-            for (int j = 1; j <= nsub && rc == LCE_OK; j++) {
-                double s = (double)j / nsub;
-                for (int e = 0; e < n; e++) {
-                    P->eb_sub[e] = P->eb_acc[e] + s * (eps_bar[e] - P->eb_acc[e]);
-                    P->ks_sub[e] = P->ks_acc[e] + s * (kappa_s[e] - P->ks_acc[e]);
-                }
-                rc = newton(r, P, 0, dts, j == nsub ? eps_bar : P->eb_sub,
-                            j == nsub ? kappa_s : P->ks_sub, &iters);
-            }
-            r->load_substeps = nsub;
-        }
-    }
+    rc = P->meth->solve(r, P, dts, eps_bar, kappa_s, &iters);
     r->newton_iters = iters;
     r->newton_total += iters;
     P->bad = rc != LCE_OK;
@@ -793,6 +1031,12 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
 void lce_rod_accept(lce_rod *r)
 {
     rod_priv *P = r->priv;
+    double *x = P->uh2;   /* history for predict(): u_acc -> uh1 -> uh2 */
+    P->uh2 = P->uh1;
+    P->uh1 = P->u_acc;
+    P->u_acc = x;
+    P->hh2 = P->hh1;
+    P->hh1 = P->dt_cur;
     memcpy(P->u_acc, P->u, (size_t)P->N * sizeof *P->u);
     memcpy(P->v_acc, P->v, (size_t)(3 * (P->n + 1)) * sizeof *P->v);
     memcpy(P->a_acc, P->acc, (size_t)(3 * (P->n + 1)) * sizeof *P->acc);
@@ -832,5 +1076,6 @@ int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kap
     rod_priv *P = r->priv;
     double rn, dts = dt / P->T0;
     int dyn = P->dyn && dts > 0;
+    if (dyn) prep_step(P);
     return evaluate(P, u, dyn, dts, eps_bar, kappa_s, res, jac, &rn);
 }

@@ -201,6 +201,7 @@ START_TEST(test_newton_quadratic)
     for (int g = 0; g < 2; g++) {
         make_mesh(S, NS, p.L, g ? GRADE : 1.0);
         lce_rod *r = lce_rod_alloc(&p, S, NS);
+        r->true_newton = 1;   /* refactor at every iterate: the test is about Newton */
         for (int e = 0; e < NS; e++) { eb[e] = -0.005; ks[e] = 1.2 * (1 + 0.3 * sin(e)) / p.L; }
         ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
         ck_assert_int_eq(r->load_substeps, 1);
