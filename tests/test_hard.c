@@ -512,10 +512,10 @@ START_TEST(photostress_dt_10_lands_on_every_switch)
             ref, big, fabs(big - ref) / ref, big_ad, fabs(big_ad - ref) / ref);
     /* photochemistry is exact for constant light, the lumped heat exact in time, the rod
      * quasi-static: one step per pulse and per dark phase loses only the trapezoid of a
-     * small theta */
+     * small theta (measured 8e-6 fixed, 2e-6 adaptive; bound 1e-4) */
     ck_assert_double_gt(ref, 0.0);
-    ck_assert_msg(fabs(big - ref) <= 1e-3 * ref, "dt=10 %.9g vs dt=0.05 %.9g", big, ref);
-    ck_assert_msg(fabs(big_ad - ref) <= 1e-3 * ref, "dt=10 adaptive %.9g vs dt=0.05 %.9g", big_ad, ref);
+    ck_assert_msg(fabs(big - ref) <= 1e-4 * ref, "dt=10 %.9g vs dt=0.05 %.9g", big, ref);
+    ck_assert_msg(fabs(big_ad - ref) <= 1e-4 * ref, "dt=10 adaptive %.9g vs dt=0.05 %.9g", big_ad, ref);
 }
 END_TEST
 
@@ -687,13 +687,12 @@ START_TEST(large_initial_arc_in_the_dark_conserves_energy)
 }
 END_TEST
 
-#ifdef LCE_KNOWN_BUG_E0_ARC
 START_TEST(released_arc_has_its_energy_at_t0)
 {
     /* The state at t = 0 (the first history row) is the arc at rest with n_c = 0, i.e.
-     * kappa_s = 0: E_el = EI/2 (tip_angle0/L)^2 L.  lce_rod_alloc publishes it with the
-     * arc's own curvature as the spontaneous one (ks_acc = k0/L), so E_el = 0 at t = 0
-     * and the energy jumps to E_arc at the first step, in the dark. */
+     * kappa_s = 0: E_el = EI/2 (tip_angle0/L)^2 L, the energy the dark run conserves.
+     * (Until 12f0d26 lce_rod_alloc took the arc's own curvature as the spontaneous one:
+     * E_el(t = 0) = 9e-40 J, and the energy jumped to E_arc at the first step.) */
     lce_params p;
     load(&p, "oscill");
     set(&p, "tip_angle0=1.5");
@@ -708,7 +707,6 @@ START_TEST(released_arc_has_its_energy_at_t0)
     lce_split_free(s);
 }
 END_TEST
-#endif
 
 int main(void)
 {
@@ -726,9 +724,7 @@ int main(void)
     tcase_add_test(tc, bend_curls_past_half_pi_and_the_lit_face_flips);
     tcase_add_test(tc, grazing_light_flips_every_half_period_energy_bounded);
     tcase_add_test(tc, large_initial_arc_in_the_dark_conserves_energy);
-#ifdef LCE_KNOWN_BUG_E0_ARC
     tcase_add_test(tc, released_arc_has_its_energy_at_t0);
-#endif
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
