@@ -1,6 +1,7 @@
 /* test_rod.c -- the rod stage (rod.c) against problems with known answers:
  * exact arcs, clamped-clamped stress, Jacobian vs finite differences, Newton's
- * quadratic convergence, cantilever frequency, energy conservation, order in dt,
+ * quadratic convergence, closed-form path vs Newton, energy of the initial arc,
+ * cantilever frequency, energy conservation, order in dt (smooth first-mode forcing),
  * steps far above the axial period, gravity, failure codes.  Every test that depends
  * on the mesh runs on a uniform and on a graded mesh (ratio 10, finer at the clamp). */
 #include <check.h>
@@ -83,6 +84,92 @@ START_TEST(test_arc_exact)
         }
     }
     printf("arc: worst tip error %.2e L over k0L in [0.1, 2pi], uniform+graded\n", worst);
+}
+END_TEST
+
+/* ---- closed form (f = 0) against Newton ---------------------------------------------- */
+
+START_TEST(test_exact_vs_newton)
+{
+    /* Quasi-static clamped-free without gravity uses the closed form (rod.c: f = 0 by
+     * statics).  The Newton path on the same equations must give the same state to
+     * round-off: random inputs, graded and uniform meshes, several accepted steps. */
+    double S[NS + 1], eb[NS], ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 0);
+    const double EI = p.E * lce_inertia(&p);
+    double worst = 0.0, fworst = 0.0;
+    srand(11);
+    for (int g = 0; g < 2; g++) {
+        make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+        lce_rod *a = lce_rod_alloc(&p, S, NS), *b = lce_rod_alloc(&p, S, NS);
+        ck_assert(a && b);
+        ck_assert_str_eq(a->method, "quasi-static-exact-f0");
+        ck_assert_int_eq(lce_rod_set_method(b, LCE_ROD_STATIC), LCE_OK);
+        ck_assert_int_eq(lce_rod_set_method(b, LCE_ROD_NEWMARK), LCE_EARG);
+        for (int k = 0; k < 6; k++) {
+            double k0 = 4.0 * ((double)rand() / RAND_MAX - 0.5);
+            for (int e = 0; e < NS; e++) {
+                ks[e] = (k0 + 1.5 * ((double)rand() / RAND_MAX - 0.5)) / p.L;
+                eb[e] = -0.02 * (double)rand() / RAND_MAX;
+            }
+            ck_assert_int_eq(lce_rod_step(a, 0.0, eb, ks), LCE_OK);
+            ck_assert_int_eq(lce_rod_step(b, 0.0, eb, ks), LCE_OK);
+            for (int i = 0; i <= NS; i++) {
+                double d = fmax(hypot(a->x[i] - b->x[i], a->y[i] - b->y[i]) / p.L,
+                                fabs(a->theta[i] - b->theta[i]));
+                if (d > worst) worst = d;
+            }
+            for (int e = 0; e < NS; e++) {
+                double f = fmax(hypot(b->fx[e], b->fy[e]) * p.L * p.L / EI,
+                                fabs(a->M[e] - b->M[e]) * p.L / EI);
+                if (f > fworst) fworst = f;
+                ck_assert_double_le(fabs(a->stretch[e] - b->stretch[e]), 1e-13);
+            }
+            ck_assert_double_le(fabs(a->E_el - b->E_el), 1e-13 * EI / p.L);
+            lce_rod_accept(a);
+            lce_rod_accept(b);
+        }
+        ck_assert_int_eq(a->n_factor, 0);
+        ck_assert_int_gt(b->n_factor, 0);
+        lce_rod_free(a);
+        lce_rod_free(b);
+    }
+    printf("closed form vs Newton: max |dr|/L, |dtheta| %.2e; Newton |f| L^2/EI, |dM| L/EI "
+           "%.2e\n", worst, fworst);
+    ck_assert_double_le(worst, 1e-13);
+    ck_assert_double_le(fworst, 1e-9);
+}
+END_TEST
+
+/* ---- elastic energy of the initial arc -------------------------------------------------- */
+
+START_TEST(test_initial_energy)
+{
+    /* The arc of tip_angle0 is held at t = 0 with kappa_s = eps_bar = 0: before any step
+     * E_el = EI kappa0^2 L / 2 (exact: the discrete curvature of the arc is kappa0). */
+    double S[NS + 1];
+    for (int dyn = 0; dyn < 2; dyn++)
+        for (int g = 0; g < 2; g++) {
+            lce_params p;
+            base_params(&p, LCE_BC_CLAMPED_FREE, dyn);
+            p.tip_angle0 = 0.7;
+            make_mesh(S, NS, p.L, g ? GRADE : 1.0);
+            lce_rod *r = lce_rod_alloc(&p, S, NS);
+            ck_assert_ptr_nonnull(r);
+            double want = 0.5 * p.E * lce_inertia(&p) * pow(p.tip_angle0 / p.L, 2) * p.L;
+            ck_assert_msg(fabs(r->E_el / want - 1.0) <= 1e-12, "E_el %.15g want %.15g",
+                          r->E_el, want);
+            ck_assert_double_eq(r->E_kin, 0.0);
+            lce_rod_reject(r);   /* before any accept: still the held arc */
+            ck_assert_double_le(fabs(r->E_el / want - 1.0), 1e-12);
+            lce_rod_free(r);
+            base_params(&p, LCE_BC_CLAMPED_CLAMPED, dyn);
+            p.tip_angle0 = 0.7;   /* ignored: clamped-clamped starts straight */
+            r = lce_rod_alloc(&p, S, NS);
+            ck_assert_double_eq(r->E_el, 0.0);
+            lce_rod_free(r);
+        }
 }
 END_TEST
 
@@ -357,30 +444,87 @@ START_TEST(test_energy_large_release)
 }
 END_TEST
 
+/* ---- smooth first-mode forcing ------------------------------------------------------- */
+
+/* Curvature of the first cantilever mode at x = S/L (beta L = 1.8751): zero moment at the
+ * free end, so a spontaneous curvature of this shape drives (nearly) the first mode only. */
+static double kappa_mode1(double x)
+{
+    const double b = 1.87510407, sg = (cosh(b) + cos(b)) / (sinh(b) + sin(b));
+    return 0.5 * (cosh(b * x) + cos(b * x) - sg * (sinh(b * x) + sin(b * x)));
+}
+
+/* Straight cantilever (dynamic) driven by kappa_s(S, t) = K kappa_mode1(S/L) w(t), with the
+ * smooth pulse w = sin^2(pi t / T1) on [0, T1] and free vibration after: no jump in the
+ * inputs and a C^1 start, so the higher modes respond quasi-statically only.  Records
+ * the tip at every step into tip[2 * k], tip[2 * k + 1] (k = 1..steps) if not NULL. */
+static void run_mode1(const lce_params *p, const double *S, int n, double K, double T1,
+                      double dt, long steps, double *tip, dyn_out *o)
+{
+    double eb[1024], ks[1024];
+    fill(eb, n, 0.0);
+    lce_rod *r = lce_rod_alloc(p, S, n);
+    ck_assert_ptr_nonnull(r);
+    memset(o, 0, sizeof *o);
+    for (long k = 1; k <= steps; k++) {
+        double t = k * dt, w = t < T1 ? pow(sin(PI * t / T1), 2) : 0.0;
+        for (int e = 0; e < n; e++) ks[e] = K * w * kappa_mode1(0.5 * (S[e] + S[e + 1]) / p->L);
+        int rc = lce_rod_step(r, dt, eb, ks);
+        ck_assert_msg(rc == LCE_OK, "step %ld: %s", k, lce_strerror(rc));
+        lce_rod_accept(r);
+        if (tip) { tip[2 * k] = r->x[n]; tip[2 * k + 1] = r->y[n]; }
+        double a = fabs(r->y[n]) / p->L;
+        if (a > o->tip_max) o->tip_max = a;
+    }
+    o->iters = r->newton_total;
+    lce_rod_free(r);
+}
+
+/* max_k |tip_c(t_k) - tip_f(t_k)| / L, the fine run having `ratio` steps per coarse one */
+static double max_tip_err(const double *tc, long mc, const double *tf, int ratio, double L)
+{
+    double e = 0.0;
+    for (long k = 1; k <= mc; k++) {
+        double d = hypot(tc[2 * k] - tf[2 * k * ratio], tc[2 * k + 1] - tf[2 * k * ratio + 1]);
+        if (d > e) e = d;
+    }
+    return e / L;
+}
+
 /* ---- order in dt ------------------------------------------------------------------------ */
 
 START_TEST(test_order_dt)
 {
+    /* Smooth first-mode forcing (run_mode1), max over time of the tip error against a
+     * run with 8x smaller dt (Richardson: the reference's own error is ~1/64 of the
+     * finest).  A single-instant error of the arc release showed an apparent order ~4:
+     * the errors of the higher modes excited by the release cancel at a given instant. */
     double S[NS + 1];
     lce_params p;
     base_params(&p, LCE_BC_CLAMPED_FREE, 1);
-    p.tip_angle0 = 0.5;
-    double T1 = 2 * PI / omega1(&p), tend = 0.75 * T1;
+    double T1 = 2 * PI / omega1(&p), K = 0.6 / p.L;
     make_mesh(S, NS, p.L, GRADE);
-    dyn_out ref, o[3];
-    int m0 = 100;
-    run_release(&p, S, NS, tend / (m0 * 32), m0 * 32, &ref);
+    const int m0 = 50, R = 8, mf = m0 * 4 * R;
+    double *tf = malloc(sizeof(double) * 2 * (size_t)(2 * mf + 1));
+    double *tc = malloc(sizeof(double) * 2 * (size_t)(2 * mf + 1));
+    ck_assert(tf && tc);
+    dyn_out o;
+    run_mode1(&p, S, NS, K, T1, T1 / mf, 2L * mf, tf, &o);
     double err[3];
     for (int k = 0; k < 3; k++) {
         int m = m0 << k;
-        run_release(&p, S, NS, tend / m, m, &o[k]);
-        err[k] = hypot(o[k].x - ref.x, o[k].y - ref.y) / p.L;
+        run_mode1(&p, S, NS, K, T1, T1 / m, 2L * m, tc, &o);
+        err[k] = max_tip_err(tc, 2L * m, tf, mf / m, p.L);
     }
     double p1 = log2(err[0] / err[1]), p2 = log2(err[1] / err[2]);
-    printf("order in dt: tip errors %.3e %.3e %.3e -> orders %.3f %.3f\n", err[0], err[1],
-           err[2], p1, p2);
+    printf("order in dt (first-mode forcing, max over 2 T1, tip amplitude %.3f L): errors "
+           "%.3e %.3e %.3e -> orders %.3f %.3f\n", o.tip_max, err[0], err[1], err[2], p1, p2);
     ck_assert_double_ge(p1, 1.9);
+    ck_assert_double_le(p1, 2.1);
     ck_assert_double_ge(p2, 1.9);
+    ck_assert_double_le(p2, 2.1);
+    free(tf);
+    free(tc);
 }
 END_TEST
 
@@ -388,28 +532,71 @@ END_TEST
 
 START_TEST(test_hard_large_dt)
 {
-    /* Axial period T_ax = 4 L / sqrt(E/rho); here T1/T_ax ~ 770.  dt = T1/40 is ~19 axial
-     * periods.  Stable (energy bounded over 100 periods) and accurate for bending:
-     * tip after one period vs a dt = T1/800 reference. */
+    /* Axial period T_ax = 4 L / sqrt(E/rho); here T1/T_ax ~ 770.
+     * (1) Stability at dt = T1/40 (~19 axial periods), 1 rad release, 100 periods: the
+     *     scheme conserves energy to the Newton tolerance (file header of rod.c), so the
+     *     bound is 1e-8 relative, and the tip stays inside |r| <= L.
+     * (2) Bending accuracy at dt = T1/100 (~8 axial periods) with the smooth first-mode
+     *     forcing: average-acceleration Newmark is exact in amplitude and lags in phase
+     *     by (w dt)^2/12 per radian, so the max tip error over [0, 3 T1] is bounded by
+     *     A w1 t (w1 dt)^2 / 12 with A the tip amplitude; asserted with safety factor 2
+     *     against a T1/800 reference.  The same bound holds at T1/40.
+     * (3) Why the 1 rad arc release at T1/40 is inaccurate (4e-2 L after one period):
+     *     releasing the arc excites the higher bending modes (w2 = 6.3 w1, w3 = 17.5 w1),
+     *     whose phase error (w_k dt)^2/12 is 39 and 300 times larger and which T1/40
+     *     does not resolve (w3 dt = 2.7); the axial mode is not the cause (the
+     *     smooth start has the same axial stiffness).  Shown by the release error
+     *     exceeding the first-mode bound several times while the smooth start meets it. */
     double S[NS + 1];
     lce_params p;
     base_params(&p, LCE_BC_CLAMPED_FREE, 1);
     p.tip_angle0 = 1.0;
-    double T1 = 2 * PI / omega1(&p), Tax = 4 * p.L / sqrt(p.E / p.rho);
+    double T1 = 2 * PI / omega1(&p), w1 = omega1(&p), Tax = 4 * p.L / sqrt(p.E / p.rho);
     make_mesh(S, NS, p.L, GRADE);
-    dyn_out ref, o, lng;
-    run_release(&p, S, NS, T1 / 800, 800, &ref);
-    run_release(&p, S, NS, T1 / 40, 40, &o);
-    double err = hypot(o.x - ref.x, o.y - ref.y) / p.L;
+    /* (1) */
+    dyn_out lng;
     run_release(&p, S, NS, T1 / 40, 4000, &lng);
     double rel = lng.emax_dev / lng.e0;
-    printf("hard case: dt = %.1f axial periods, tip error after T1 %.2e L, energy over 100 "
-           "periods %.2e, %.2f Newton it/step\n", T1 / 40 / Tax, err, rel,
-           (double)lng.iters / 4000);
     ck_assert_double_ge(T1 / 40 / Tax, 15.0);
-    ck_assert_double_le(err, 5e-2);  /* measured 4.2e-2: see the report */
-    ck_assert_double_le(rel, 2e-2);
+    ck_assert_double_le(rel, 1e-8);
     ck_assert_double_le(lng.tip_max, 1.0 + 1e-6);
+    /* (2) */
+    lce_params q = p;
+    q.tip_angle0 = 0.0;
+    const int mf = 800, nper = 3;
+    double *tf = malloc(sizeof(double) * 2 * (size_t)(nper * mf + 1));
+    double *tc = malloc(sizeof(double) * 2 * (size_t)(nper * mf + 1));
+    ck_assert(tf && tc);
+    dyn_out ref, o;
+    run_mode1(&q, S, NS, 0.6 / p.L, T1, T1 / mf, (long)nper * mf, tf, &ref);
+    const int spp[] = {100, 40};
+    double ratio[2];
+    for (int k = 0; k < 2; k++) {
+        double dt = T1 / spp[k];
+        run_mode1(&q, S, NS, 0.6 / p.L, T1, dt, (long)nper * spp[k], tc, &o);
+        double err = max_tip_err(tc, (long)nper * spp[k], tf, mf / spp[k], p.L);
+        double bound = ref.tip_max * w1 * nper * T1 * pow(w1 * dt, 2) / 12;
+        ratio[k] = err / bound;
+        printf("hard case, smooth first-mode start, dt = T1/%d = %.1f axial periods: max tip "
+               "error %.2e L, phase bound %.2e L (ratio %.2f), %.2f Newton it/step\n", spp[k],
+               dt / Tax, err, bound, ratio[k], (double)o.iters / (nper * spp[k]));
+        ck_assert_double_le(err, 2.0 * bound);
+    }
+    ck_assert_double_ge(T1 / 100 / Tax, 5.0);
+    /* (3) arc release, one period at T1/40, against T1/800 */
+    dyn_out rr, r40;
+    run_release(&p, S, NS, T1 / 800, 800, &rr);
+    run_release(&p, S, NS, T1 / 40, 40, &r40);
+    double erel = hypot(r40.x - rr.x, r40.y - rr.y) / p.L;
+    double amp = 1.0 - cos(1.0);   /* tip y amplitude of the 1 rad arc / L */
+    double brel = amp * w1 * T1 * pow(w1 * T1 / 40, 2) / 12;
+    printf("hard case, 1 rad release at dt = T1/40 = %.1f axial periods: tip error after T1 "
+           "%.2e L = %.1f x first-mode phase bound; energy over 100 periods %.2e, %.2f Newton "
+           "it/step\n", T1 / 40 / Tax, erel, erel / brel, rel, (double)lng.iters / 4000);
+    ck_assert_double_ge(erel, 3.0 * brel);   /* the release is not first-mode dominated */
+    ck_assert_double_le(ratio[1], 1.0 / 3.0 * erel / brel);  /* smooth start: it is */
+    free(tf);
+    free(tc);
 }
 END_TEST
 
@@ -483,6 +670,8 @@ static Suite *rod_suite(void)
     TCase *tc = tcase_create("core");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_arc_exact);
+    tcase_add_test(tc, test_exact_vs_newton);
+    tcase_add_test(tc, test_initial_energy);
     tcase_add_test(tc, test_cc_stress);
     tcase_add_test(tc, test_jacobian_fd);
     tcase_add_test(tc, test_newton_quadratic);
