@@ -28,7 +28,8 @@ typedef struct {
     double *M;                  /* per element: bending moment [N m], eq. (11) */
     double E_kin, E_el;         /* [J]; E_el from the spontaneous state; E_grav below */
     double E_grav;              /* potential of gravity [J] (0 without gravity) */
-    int newton_iters;           /* of the last lce_rod_step (all load sub-steps) */
+    int newton_iters;           /* Newton iterations = linear solves of the last
+                                 * lce_rod_step (all load sub-steps; 0: closed form) */
     long newton_total;          /* over the run */
     double residual;            /* final scaled residual norm of the last step */
     int load_substeps;          /* load increments the last step needed (1: none) */
