@@ -22,11 +22,17 @@ double lce_light_jbar(const lce_params *p, double t);
  * a 1e-16 s step away. */
 double lce_light_next_switch(const lce_params *p, double t);
 
-/* Entering intensity for n_cs cross-sections at reference arc length S[i] [m] with angle
- * theta[i] [rad]: Jsurf[i] = Jbar*|cos(theta_i + alpha)| [W/m^2] if S[i]/L lies in
- * [lit_from, lit_to] (with 1e-12 L slack for the rounding of lit_from*L), else 0;
- * face[i] = +1 (top lit, c >= 0) or -1 (bottom lit), also where unlit. */
-void lce_light_surface(const lce_params *p, double jbar, int n_cs, const double *S,
+/* Lit fraction of the reference interval [a, b] of S (a <= b, [m]): the share of it
+ * inside [lit_from, lit_to] L (1e-12 L slack for the rounding of lit_from*L).  For a
+ * point (a == b): 1 inside, 0 outside.  The mesh puts nodes on the lit edges, so a
+ * fraction strictly between 0 and 1 arises only on meshes too coarse for that. */
+double lce_light_lit_fraction(const lce_params *p, double a, double b);
+
+/* Entering intensity for n_cs cross-sections with lit fraction lit[i] (above) and angle
+ * theta[i] [rad]: Jsurf[i] = lit[i]*Jbar*|cos(theta_i + alpha)| [W/m^2] (a partly lit
+ * element takes the element-average exposure); face[i] = +1 (top lit, c >= 0) or -1
+ * (bottom lit), also where unlit. */
+void lce_light_surface(const lce_params *p, double jbar, int n_cs, const double *lit,
                        const double *theta, double *Jsurf, signed char *face);
 
 #endif

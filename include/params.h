@@ -83,6 +83,12 @@ int lce_params_set(lce_params *p, const char *kv, char *err, size_t errlen);
  * offending key was last set, so call it after all files and --set were applied. */
 int lce_params_validate(const lce_params *p, char *err, size_t errlen);
 
+/* A located error for key `key` (where it was last set: "FILE:LINE: key 'x': reason",
+ * "--set: key 'x': reason" or "FILE: key 'x': reason" for a default).  Returns
+ * LCE_EPARSE.  For checks made outside this module (the mesh). */
+int lce_params_key_error(const lce_params *p, const char *key, char *err, size_t errlen,
+                         const char *reason);
+
 /* Write every parameter as a valid scene file ("key = value" lines, %.17g). */
 int lce_params_write(const lce_params *p, char *buf, size_t len);
 

@@ -41,6 +41,7 @@ typedef struct {
     int use_heat;             /* heat stage runs (effects != chemical) */
     double *S;                /* nodes [n_s+1] */
     double *S_cs;             /* cross-section positions [n_all] */
+    double *lit;              /* lit fraction of each cross-section's share [n_all] */
     int probe_e;              /* element holding the probe, and its local coordinate */
     double probe_xi;
     lce_photo *ph;

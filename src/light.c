@@ -48,16 +48,22 @@ double lce_light_next_switch(const lce_params *p, double t)
     return (k + 3.0) * P; /* not reached: the loop spans two whole periods */
 }
 
-void lce_light_surface(const lce_params *p, double jbar, int n_cs, const double *S,
-                       const double *theta, double *Jsurf, signed char *face)
+double lce_light_lit_fraction(const lce_params *p, double a, double b)
 {
-    /* The mesh puts nodes on lit_from*L and lit_to*L; accept rounding of that product. */
     double tol = 1e-12 * p->L;
     double s_from = p->lit_from * p->L - tol, s_to = p->lit_to * p->L + tol;
+    if (!(b > a)) return (a >= s_from && a <= s_to) ? 1.0 : 0.0;
+    double lo = fmax(a, s_from), hi = fmin(b, s_to);
+    double f = hi > lo ? (hi - lo) / (b - a) : 0.0;
+    return f > 1.0 - 1e-9 ? 1.0 : f < 1e-9 ? 0.0 : f;
+}
+
+void lce_light_surface(const lce_params *p, double jbar, int n_cs, const double *lit,
+                       const double *theta, double *Jsurf, signed char *face)
+{
     for (int i = 0; i < n_cs; i++) {
         double c = cos(theta[i] + p->alpha);        /* cosine of incidence on the top face */
         face[i] = (c >= 0.0) ? (signed char)1 : (signed char)-1;   /* eqs. (14)-(15) */
-        int lit = S[i] >= s_from && S[i] <= s_to;
-        Jsurf[i] = lit ? jbar * fabs(c) : 0.0;
+        Jsurf[i] = lit[i] * jbar * fabs(c);
     }
 }

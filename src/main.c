@@ -13,6 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "mesh.h"
 #include "output.h"
 #include "params.h"
 #include "split.h"
@@ -103,7 +104,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (lce_params_validate(&p, err, sizeof err) != LCE_OK) {
+    if (lce_params_validate(&p, err, sizeof err) != LCE_OK || lce_mesh_validate(&p, err, sizeof err) != LCE_OK) {
         say(err);
         return 2;
     }

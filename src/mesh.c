@@ -3,6 +3,8 @@
 #include "mesh.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 
 int lce_mesh_build(const lce_params *p, double *S)
 {
@@ -37,5 +39,25 @@ int lce_mesh_build(const lce_params *p, double *S)
     }
     for (int k = 0; k < n; k++)
         if (!(S[k + 1] > S[k])) return LCE_EARG;
+    /* the contract: no element is partly lit */
+    for (int e = 0; e < 2; e++)
+        if (edges[e] > 0.0 && edges[e] < p->L && fixed[e] < 0) return LCE_EARG;
     return LCE_OK;
+}
+
+int lce_mesh_validate(const lce_params *p, char *err, size_t errlen)
+{
+    double *S = malloc(((size_t)p->n_s + 1) * sizeof *S);
+    if (!S) {
+        snprintf(err, errlen, "%s: out of memory for the mesh", p->file);
+        return LCE_ENOMEM;
+    }
+    int rc = lce_mesh_build(p, S);
+    free(S);
+    if (rc == LCE_OK) return LCE_OK;
+    char why[200];
+    snprintf(why, sizeof why,
+             "%d elements (mesh_grade %g) cannot put nodes on both lit edges %g L and %g L; "
+             "use more elements", p->n_s, p->mesh_grade, p->lit_from, p->lit_to);
+    return lce_params_key_error(p, "n_s", err, errlen, why);
 }

@@ -361,6 +361,17 @@ static int cross_fail(const lce_params *p, int k, char *err, size_t errlen, cons
 
 static int kidx(const char *name) { return find_key(name, strlen(name)); }
 
+int lce_params_key_error(const lce_params *p, const char *key, char *err, size_t errlen,
+                         const char *reason)
+{
+    int k = kidx(key);
+    if (k < 0) {
+        snprintf(err, errlen, "%s: %s", p->file[0] ? p->file : "(defaults)", reason);
+        return LCE_EPARSE;
+    }
+    return cross_fail(p, k, err, errlen, "%s", reason);
+}
+
 /* The later-set of two keys carries a cross-key error. */
 static int later(const lce_params *p, int a, int b)
 {

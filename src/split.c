@@ -39,7 +39,7 @@ void lce_split_free(lce_split *s)
     lce_photo_free(s->ph);
     lce_heat_free(s->ht);
     lce_rod_free(s->rod);
-    free(s->S); free(s->S_cs);
+    free(s->S); free(s->S_cs); free(s->lit);
     free(s->theta0); free(s->theta1); free(s->Js0); free(s->Js1);
     free(s->face0); free(s->face1);
     free(s->eps_cs); free(s->kap_cs); free(s->eps_e); free(s->kap_e);
@@ -92,6 +92,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     size_t na = (size_t)s->n_all;
     s->S = calloc((size_t)n + 1, sizeof(double));
     s->S_cs = calloc(na, sizeof(double));
+    s->lit = calloc(na, sizeof(double));
     s->theta0 = calloc(na, sizeof(double));
     s->theta1 = calloc(na, sizeof(double));
     s->Js0 = calloc(na, sizeof(double));
@@ -109,7 +110,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->y_new = calloc((size_t)s->ny, sizeof(double));
     s->y_hist = calloc(3 * (size_t)s->ny, sizeof(double));
     s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
-    if (!s->S || !s->S_cs || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
+    if (!s->S || !s->S_cs || !s->lit || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
         !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
         !s->y_hist || !s->a_old || !s->eps_e || !s->kap_e || !s->xi || !s->th_nodes)
         goto fail;
@@ -127,6 +128,15 @@ lce_split *lce_split_alloc(const lce_params *p)
     if (s->probe_xi < 0) s->probe_xi = 0;
     if (s->probe_xi > 1) s->probe_xi = 1;
     s->S_cs[s->n_cs] = sp;
+    /* lit share of each cross-section's part of its element (1 or 0 unless the mesh is
+     * too coarse to put nodes on both lit edges) */
+    for (int e = 0; e < n; e++)
+        for (int q = 0; q < s->nq; q++) {
+            double h = s->S[e + 1] - s->S[e];
+            double a = s->S[e] + h * q / s->nq, b = s->S[e] + h * (q + 1) / s->nq;
+            s->lit[s->nq * e + q] = lce_light_lit_fraction(p, a, b);
+        }
+    s->lit[s->n_cs] = lce_light_lit_fraction(p, sp, sp);
     s->ph = lce_photo_alloc(p, s->n_all);
     s->rod = lce_rod_alloc(p, s->S, n);
     if (!s->ph || !s->rod) goto fail;
@@ -165,7 +175,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
     const int n = s->n_s, na = s->n_all, nz = s->n_z;
     const double jbar = lce_light_jbar(p, s->t + 0.5 * dt);
     double t0;
-    lce_light_surface(p, jbar, na, s->S_cs, s->theta0, s->Js0, s->face0);
+    lce_light_surface(p, jbar, na, s->lit, s->theta0, s->Js0, s->face0);
     /* first guess of theta(t+dt): the rod's angular velocity, or the previous step's trend */
     theta_sections(s, p->inertia ? s->rod->omega : NULL, dt, s->theta1);
     double kscale = 1.0 / p->L;
@@ -173,7 +183,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
     int converged = 0;
     double change = INFINITY;
     for (it = 1; it <= p->split_max; it++) {
-        lce_light_surface(p, jbar, na, s->S_cs, s->theta1, s->Js1, s->face1);
+        lce_light_surface(p, jbar, na, s->lit, s->theta1, s->Js1, s->face1);
         t0 = now();
         int rc = lce_photo_step(s->ph, dt, s->Js0, s->face0, s->Js1, s->face1);
         s->st.t_photo += now() - t0;
@@ -438,6 +448,7 @@ int lce_split_run(lce_split *s, const char *dir, volatile sig_atomic_t *stop,
         }
         lce_split_accept(s, h);
         if (land) s->t = t_ev;
+        if (!p->adapt) dt_try = fmin(dt_max, 2.0 * dt_try); /* back to dt after a rejection */
         restart = 0;
         if (p->adapt) push_history(s);
         double to = now();

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "light.h"
+#include "mesh.h"
 #include "split.h"
 
 #define LCE_PI 3.14159265358979323846
@@ -389,20 +390,24 @@ START_TEST(one_layer_two_elements_photostress_saturates)
 }
 END_TEST
 
-#ifdef LCE_KNOWN_BUG_NS2_LIT
 START_TEST(two_elements_default_photostress_sees_the_light)
 {
-    /* The default photostress lit part [0.45, 0.60] with n_s = 2: the mesh can put only
-     * one node on a lit edge (S = [0, 0.45 L, L]), both element midpoints (0.225 L,
-     * 0.725 L) are dark, and the beam never sees the light: stress 0.  The partly lit
-     * element should carry its lit fraction (0.15/0.55), or validation refuse n_s too
-     * small for the lit part.  Expected: stress = E C_ch (lit_to - lit_from) to 1e-3. */
+    /* The default photostress lit part [0.45, 0.60] with n_s = 2: only one interior
+     * node, so one element would be partly lit (the mesh contract says none is).  The
+     * run is refused with a located message naming n_s; with n_s = 3 both edges get
+     * nodes and the beam saturates at E C_ch (lit_to - lit_from). */
     lce_params p;
+    char err[512];
     load(&p, "photostress");
     set(&p, "n_s=2");
+    ck_assert_int_eq(lce_mesh_validate(&p, err, sizeof err), LCE_EPARSE);
+    ck_assert_msg(strstr(err, "--set: key 'n_s': ") == err, "%s", err);
+    ck_assert_ptr_null(lce_split_alloc(&p));
+    set(&p, "n_s=3");
     set(&p, "n_z=1");
     set(&p, "adapt=off");
     set(&p, "dt=0.1");
+    ck_assert_int_eq(lce_mesh_validate(&p, err, sizeof err), LCE_OK);
     lce_split *s = lce_split_alloc(&p);
     ck_assert_ptr_nonnull(s);
     ck_assert_int_eq(run_to(s, p.t_end, NULL, NULL), LCE_OK);
@@ -412,7 +417,6 @@ START_TEST(two_elements_default_photostress_sees_the_light)
     lce_split_free(s);
 }
 END_TEST
-#endif
 
 /* ---- A4: dt = 10 s in photostress ---------------------------------------------------- */
 
@@ -717,9 +721,7 @@ int main(void)
     tcase_add_test(tc, thick_beam_bends_thermally_toward_the_light);
     tcase_add_test(tc, one_layer_two_elements_bend_stays_straight);
     tcase_add_test(tc, one_layer_two_elements_photostress_saturates);
-#ifdef LCE_KNOWN_BUG_NS2_LIT
     tcase_add_test(tc, two_elements_default_photostress_sees_the_light);
-#endif
     tcase_add_test(tc, photostress_dt_10_lands_on_every_switch);
     tcase_add_test(tc, bend_curls_past_half_pi_and_the_lit_face_flips);
     tcase_add_test(tc, grazing_light_flips_every_half_period_energy_bounded);

@@ -84,7 +84,9 @@ START_TEST(test_surface_top_bottom)
     double th[5] = {0.0, 0.3, -0.3, PI, PI / 2 + 0.1};
     double Js[5];
     signed char f[5];
-    lce_light_surface(&p, jbar, 5, S, th, Js, f);
+    double lit[5];
+    for (int i = 0; i < 5; i++) lit[i] = lce_light_lit_fraction(&p, S[i], S[i]);
+    lce_light_surface(&p, jbar, 5, lit, th, Js, f);
     ck_assert_int_eq(f[0], 1);
     ck_assert_double_eq_tol(Js[0], 400.0, 1e-12);
     ck_assert_int_eq(f[1], 1);
@@ -109,7 +111,9 @@ START_TEST(test_surface_from_right)
     double S[3] = {1e-3, 2e-3, 3e-3}, th[3] = {-0.05, 0.05, 0.0};
     double Js[3];
     signed char f[3];
-    lce_light_surface(&p, 1e4, 3, S, th, Js, f);
+    double lit[3];
+    for (int i = 0; i < 3; i++) lit[i] = lce_light_lit_fraction(&p, S[i], S[i]);
+    lce_light_surface(&p, 1e4, 3, lit, th, Js, f);
     ck_assert_int_eq(f[0], 1);
     ck_assert_double_eq_tol(Js[0], 1e4 * sin(0.05), 1e-9);
     ck_assert_int_eq(f[1], -1);
@@ -129,9 +133,16 @@ START_TEST(test_surface_lit_interval)
     double th[6] = {0};
     double Js[6];
     signed char f[6];
-    lce_light_surface(&p, 400.0, 6, S, th, Js, f);
+    double lit[6];
+    for (int i = 0; i < 6; i++) lit[i] = lce_light_lit_fraction(&p, S[i], S[i]);
+    lce_light_surface(&p, 400.0, 6, lit, th, Js, f);
     double want[6] = {0, 0, 400, 400, 400, 0};
     for (int i = 0; i < 6; i++) ck_assert_double_eq_tol(Js[i], want[i], 1e-12);
+    /* intervals: fully inside, outside, straddling an edge, containing the whole lit part */
+    ck_assert_double_eq(lce_light_lit_fraction(&p, 0.45 * L, 0.60 * L), 1.0);
+    ck_assert_double_eq(lce_light_lit_fraction(&p, 0.0, 0.45 * L), 0.0);
+    ck_assert_double_eq_tol(lce_light_lit_fraction(&p, 0.40 * L, 0.50 * L), 0.5, 1e-9);
+    ck_assert_double_eq_tol(lce_light_lit_fraction(&p, 0.0, L), 0.15, 1e-9);
 }
 END_TEST
 

@@ -49,6 +49,8 @@ END_TEST
 
 START_TEST(tiny_meshes_stay_ordered)
 {
+    /* lit part [0.45, 0.60]: one or two elements cannot have nodes on both edges (the
+     * contract: no element is partly lit), so the mesh is refused; three can. */
     lce_params p;
     lce_params_defaults(&p);
     p.lit_from = 0.45;
@@ -56,8 +58,15 @@ START_TEST(tiny_meshes_stay_ordered)
     double S[4];
     for (int n = 1; n <= 3; n++) {
         p.n_s = n;
+        ck_assert_int_eq(lce_mesh_build(&p, S), n < 3 ? LCE_EARG : LCE_OK);
+    }
+    ck_assert(S[0] == 0 && S[3] == p.L && S[1] == 0.45 * p.L && S[2] == 0.6 * p.L);
+    /* an edge on the boundary needs no node: whole beam lit, any n_s */
+    p.lit_from = 0;
+    p.lit_to = 1;
+    for (int n = 1; n <= 3; n++) {
+        p.n_s = n;
         ck_assert_int_eq(lce_mesh_build(&p, S), LCE_OK);
-        ck_assert(S[0] == 0 && S[n] == p.L);
         for (int k = 1; k <= n; k++) ck_assert(S[k] > S[k - 1]);
     }
 }
