@@ -48,13 +48,16 @@ void lce_split_free(lce_split *s)
     free(s);
 }
 
-/* theta at the cross-sections from nodal angles tn (+ dt * om when om != NULL): theta
- * is linear in each element (rod.h), cross-section q of element e sits at xi[q]. */
-static void theta_sections(const lce_split *s, const double *om, double dt, double *th)
+/* theta at the cross-sections from the rod's nodal angles, or with om != NULL their
+ * Taylor prediction dt ahead, theta + dt omega + dt^2/2 alpha (the first guess of a
+ * dynamic step).  theta is linear in each element (rod.h); cross-section q of element
+ * e sits at xi[q]. */
+static void theta_sections(const lce_split *s, const double *om, const double *al, double dt,
+                           double *th)
 {
     const double *tn = s->rod->theta;
     double *t = s->th_nodes;
-    for (int i = 0; i <= s->n_s; i++) t[i] = om ? tn[i] + dt * om[i] : tn[i];
+    for (int i = 0; i <= s->n_s; i++) t[i] = om ? tn[i] + dt * (om[i] + 0.5 * dt * al[i]) : tn[i];
     for (int e = 0; e < s->n_s; e++)
         for (int q = 0; q < s->nq; q++)
             th[s->nq * e + q] = (1.0 - s->xi[q]) * t[e] + s->xi[q] * t[e + 1];
@@ -141,7 +144,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->rod = lce_rod_alloc(p, s->S, n);
     if (!s->ph || !s->rod) goto fail;
     if (s->use_heat && !(s->ht = lce_heat_alloc(p, s->n_all))) goto fail;
-    theta_sections(s, NULL, 0.0, s->theta0);
+    theta_sections(s, NULL, NULL, 0.0, s->theta0);
     for (int e = 0; e < n; e++) {
         s->lam_it[e] = s->rod->stretch[e];
         s->kap_it[e] = s->rod->kappa[e];
@@ -177,7 +180,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
     double t0;
     lce_light_surface(p, jbar, na, s->lit, s->theta0, s->Js0, s->face0);
     /* first guess of theta(t+dt): the rod's angular velocity, or the previous step's trend */
-    theta_sections(s, p->inertia ? s->rod->omega : NULL, dt, s->theta1);
+    theta_sections(s, p->inertia ? s->rod->omega : NULL, s->rod->alpha, dt, s->theta1);
     double kscale = 1.0 / p->L;
     int it;
     int converged = 0;
@@ -217,7 +220,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
         }
         double thmax = 1.0;
         double *th_new = s->Js1; /* reuse as scratch: recomputed at the next iteration */
-        theta_sections(s, NULL, 0.0, th_new);
+        theta_sections(s, NULL, NULL, 0.0, th_new);
         for (int i = 0; i < na; i++) {
             if (fabs(th_new[i] - s->theta1[i]) > dth) dth = fabs(th_new[i] - s->theta1[i]);
             if (fabs(th_new[i]) > thmax) thmax = fabs(th_new[i]);
@@ -247,7 +250,7 @@ void lce_split_accept(lce_split *s, double dt)
         s->a_old[2 * i + 1] = s->rod->ay[i];
     }
     lce_rod_accept(s->rod);
-    theta_sections(s, NULL, 0.0, s->theta0);
+    theta_sections(s, NULL, NULL, 0.0, s->theta0);
     s->t += dt;
     s->dt_prev = dt;
     s->st.steps++;
