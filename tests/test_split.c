@@ -352,6 +352,127 @@ START_TEST(time_loop_does_not_allocate)
 }
 END_TEST
 
+
+/* ---- the defaults are converged -------------------------------------------------------- */
+
+typedef struct { int n; double t[4096], tipx[4096], tipy[4096], stress[4096], E[4096]; } hist_t;
+
+static void read_history(const char *dir, hist_t *h)
+{
+    char path[512], line[4096];
+    snprintf(path, sizeof path, "%s/history.tsv", dir);
+    FILE *f = fopen(path, "r");
+    ck_assert_ptr_nonnull(f);
+    h->n = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '#') continue;
+        double v[9];
+        ck_assert_int_eq(sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3],
+                                &v[4], &v[5], &v[6], &v[7], &v[8]), 9);
+        ck_assert_int_lt(h->n, 4096);
+        h->t[h->n] = v[0]; h->tipx[h->n] = v[1]; h->tipy[h->n] = v[2];
+        h->stress[h->n] = v[3]; h->E[h->n] = v[8];
+        h->n++;
+    }
+    fclose(f);
+}
+
+/* Run `scene` at its defaults, or refined once (n_s, n_z doubled; dt, split_tol, rtol,
+ * atol halved / divided by 10), with extra settings; read its history. */
+static void run_defaults(const char *scene, int refine, const char *const *extra, hist_t *h)
+{
+    lce_params p;
+    load(&p, scene);
+    char kv[128];
+    for (int i = 0; extra && extra[i]; i++) set(&p, extra[i]);
+    if (refine) {
+        snprintf(kv, sizeof kv, "n_s=%d", 2 * p.n_s); set(&p, kv);
+        snprintf(kv, sizeof kv, "n_z=%d", 2 * p.n_z); set(&p, kv);
+        snprintf(kv, sizeof kv, "dt=%.17g", 0.5 * p.dt); set(&p, kv);
+        snprintf(kv, sizeof kv, "split_tol=%.17g", 0.1 * p.split_tol); set(&p, kv);
+        snprintf(kv, sizeof kv, "rtol=%.17g", 0.1 * p.rtol); set(&p, kv);
+        snprintf(kv, sizeof kv, "atol=%.17g", 0.1 * p.atol); set(&p, kv);
+    }
+    lce_split *s = lce_split_alloc(&p);
+    ck_assert_ptr_nonnull(s);
+    mk_tmp();
+    ck_assert_int_eq(lce_split_run(s, tmpdir, NULL, NULL, NULL), LCE_OK);
+    read_history(tmpdir, h);
+    rm_tmp();
+    lce_split_free(s);
+}
+
+static hist_t H0, H1;
+
+START_TEST(defaults_are_converged_bend)
+{
+    /* issue 6 target: the tip within 1e-4 L of the converged answer over the whole run */
+    run_defaults("bend", 0, NULL, &H0);
+    run_defaults("bend", 1, NULL, &H1);
+    ck_assert_int_eq(H0.n, H1.n);
+    double L = 5e-3, m = 0.0;
+    for (int i = 0; i < H0.n; i++) {
+        ck_assert_double_eq_tol(H0.t[i], H1.t[i], 1e-12);
+        m = fmax(m, hypot(H0.tipx[i] - H1.tipx[i], H0.tipy[i] - H1.tipy[i]) / L);
+    }
+    fprintf(stderr, "bend defaults vs refined once: max tip difference %.3e L\n", m);
+    ck_assert_double_lt(m, 1e-4);
+}
+END_TEST
+
+START_TEST(defaults_are_converged_photostress)
+{
+    /* the stress history within 1e-3 of the saturation value at every time, and the
+     * saturation stress itself to 1e-4 */
+    run_defaults("photostress", 0, NULL, &H0);
+    run_defaults("photostress", 1, NULL, &H1);
+    ck_assert_int_eq(H0.n, H1.n);
+    double sat = H1.stress[H1.n - 1], m = 0.0;
+    for (int i = 0; i < H0.n; i++) m = fmax(m, fabs(H0.stress[i] - H1.stress[i]) / sat);
+    double es = fabs(H0.stress[H0.n - 1] - sat) / sat;
+    fprintf(stderr, "photostress defaults vs refined once: history %.3e, saturation %.3e of saturation\n", m, es);
+    ck_assert_double_lt(m, 1e-3);
+    ck_assert_double_lt(es, 1e-4);
+}
+END_TEST
+
+static void osc_measure(const hist_t *h, double t_from, double *freq, double *amp)
+{
+    int c = 0;
+    double t0 = 0, t1 = 0, mx = -1, mn = 1;
+    for (int i = 1; i < h->n; i++) {
+        if (h->t[i] < t_from) continue;
+        if (h->tipy[i - 1] < 0 && h->tipy[i] >= 0) {
+            double tc = h->t[i - 1] - h->tipy[i - 1] * (h->t[i] - h->t[i - 1]) / (h->tipy[i] - h->tipy[i - 1]);
+            if (!c) t0 = tc;
+            t1 = tc;
+            c++;
+        }
+        mx = fmax(mx, h->tipy[i]);
+        mn = fmin(mn, h->tipy[i]);
+    }
+    *freq = (c - 1) / (t1 - t0);
+    *amp = 0.5 * (mx - mn);
+}
+
+START_TEST(defaults_are_converged_oscill)
+{
+    /* the first 2 s (the growth): frequency within 1e-3, amplitude and energy within 2% */
+    const char *const extra[] = {"t_end=2", "dt_out=1e-3", NULL};
+    run_defaults("oscill", 0, extra, &H0);
+    run_defaults("oscill", 1, extra, &H1);
+    double f0, a0, f1, a1;
+    osc_measure(&H0, 1.5, &f0, &a0);
+    osc_measure(&H1, 1.5, &f1, &a1);
+    double eE = fabs(H0.E[H0.n - 1] - H1.E[H1.n - 1]) / H1.E[H1.n - 1];
+    fprintf(stderr, "oscill defaults vs refined once (2 s): frequency %.3e, amplitude %.3e, energy %.3e\n",
+            fabs(f0 - f1) / f1, fabs(a0 - a1) / a1, eE);
+    ck_assert_double_lt(fabs(f0 - f1) / f1, 1e-3);
+    ck_assert_double_lt(fabs(a0 - a1) / a1, 2e-2);
+    ck_assert_double_lt(eE, 2e-2);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("split");
@@ -365,6 +486,9 @@ int main(void)
     tcase_add_test(tc, failing_split_is_retried_then_reported_with_partial_output);
     tcase_add_test(tc, interrupt_keeps_partial_output);
     tcase_add_test(tc, time_loop_does_not_allocate);
+    tcase_add_test(tc, defaults_are_converged_bend);
+    tcase_add_test(tc, defaults_are_converged_photostress);
+    tcase_add_test(tc, defaults_are_converged_oscill);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
