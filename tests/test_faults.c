@@ -14,44 +14,7 @@
 #include <unistd.h>
 
 #include "split.h"
-
-static void load(lce_params *p, const char *scene)
-{
-    char err[512], path[256];
-    snprintf(path, sizeof path, "data/%s.scene", scene);
-    lce_params_defaults(p);
-    ck_assert_msg(lce_params_read_file(p, path, err, sizeof err) == LCE_OK, "%s", err);
-}
-
-static void set(lce_params *p, const char *kv)
-{
-    char err[512];
-    ck_assert_msg(lce_params_set(p, kv, err, sizeof err) == LCE_OK, "%s", err);
-    ck_assert_msg(lce_params_validate(p, err, sizeof err) == LCE_OK, "%s", err);
-}
-
-static char tmpdir[256];
-
-static void mk_tmp(void)
-{
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lce_faults_XXXXXX");
-    ck_assert_ptr_nonnull(mkdtemp(tmpdir));
-}
-
-static void rm_tmp(void)
-{
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    ck_assert_int_eq(system(cmd), 0);
-}
-
-static int exists(const char *dir, const char *name)
-{
-    char path[512];
-    struct stat st;
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    return stat(path, &st) == 0;
-}
+#include "util_scene.h"
 
 /* Rows of DIR/NAME (excluding the header); each must end in '\n' and have ncol fields.
  * Returns the row count, the first column of the last row in *t_last. */

@@ -17,53 +17,15 @@
 #include "light.h"
 #include "mesh.h"
 #include "split.h"
+#include "util_scene.h"
 
 #define LCE_PI 3.14159265358979323846
-
-static void load(lce_params *p, const char *scene)
-{
-    char err[512], path[256];
-    snprintf(path, sizeof path, "data/%s.scene", scene);
-    lce_params_defaults(p);
-    ck_assert_msg(lce_params_read_file(p, path, err, sizeof err) == LCE_OK, "%s", err);
-}
-
-static void set(lce_params *p, const char *kv)
-{
-    char err[512];
-    ck_assert_msg(lce_params_set(p, kv, err, sizeof err) == LCE_OK, "%s", err);
-    ck_assert_msg(lce_params_validate(p, err, sizeof err) == LCE_OK, "%s", err);
-}
 
 static void setf(lce_params *p, const char *key, double v)
 {
     char kv[96];
     snprintf(kv, sizeof kv, "%s=%.17g", key, v);
     set(p, kv);
-}
-
-typedef void (*probe_fn)(const lce_split *s, void *ctx);
-
-/* Fixed steps of p->dt to t_end, landing on every light switch; probe after each
- * accepted step.  Returns the first failure code. */
-static int run_to(lce_split *s, double t_end, probe_fn probe, void *ctx)
-{
-    const lce_params *p = s->p;
-    int restart = 1;
-    double t_sw = lce_light_next_switch(p, 0.0);
-    while (s->t < t_end - 1e-12) {
-        double h = fmin(p->dt, fmin(t_end, t_sw) - s->t);
-        int rc = lce_split_step(s, h, restart);
-        if (rc != LCE_OK) return rc;
-        lce_split_accept(s, h);
-        restart = 0;
-        if (s->t >= t_sw - 1e-12) {
-            restart = 1;
-            t_sw = lce_light_next_switch(p, t_sw + 1e-12);
-        }
-        if (probe) probe(s, ctx);
-    }
-    return LCE_OK;
 }
 
 static int all_finite(const double *a, int n)
@@ -419,21 +381,6 @@ START_TEST(two_elements_default_photostress_sees_the_light)
 END_TEST
 
 /* ---- A4: dt = 10 s in photostress ---------------------------------------------------- */
-
-static char tmpdir[256];
-
-static void mk_tmp(void)
-{
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lce_hard_XXXXXX");
-    ck_assert_ptr_nonnull(mkdtemp(tmpdir));
-}
-
-static void rm_tmp(void)
-{
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    ck_assert_int_eq(system(cmd), 0);
-}
 
 /* Read column 0 (t) and column `col` of DIR/history.tsv; returns the row count. */
 static int read_history(const char *dir, int col, double *t, double *v, int max)

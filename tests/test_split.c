@@ -12,69 +12,7 @@
 
 #include "light.h"
 #include "split.h"
-
-static void load(lce_params *p, const char *scene)
-{
-    char err[512], path[256];
-    snprintf(path, sizeof path, "data/%s.scene", scene);
-    lce_params_defaults(p);
-    ck_assert_msg(lce_params_read_file(p, path, err, sizeof err) == LCE_OK, "%s", err);
-}
-
-static void set(lce_params *p, const char *kv)
-{
-    char err[512];
-    ck_assert_msg(lce_params_set(p, kv, err, sizeof err) == LCE_OK, "%s", err);
-    ck_assert_msg(lce_params_validate(p, err, sizeof err) == LCE_OK, "%s", err);
-}
-
-/* Run with fixed or adaptive steps to t_end in-process (no files), calling `probe`
- * after every accepted step. */
-typedef void (*probe_fn)(const lce_split *s, void *ctx);
-
-static int run_to(lce_split *s, double t_end, probe_fn probe, void *ctx)
-{
-    const lce_params *p = s->p;
-    double dt = p->dt;
-    int restart = 1;
-    double t_sw = lce_light_next_switch(p, 0.0);
-    while (s->t < t_end - 1e-12) {
-        double h = fmin(dt, fmin(t_end, t_sw) - s->t);
-        int rc = lce_split_step(s, h, restart);
-        if (rc != LCE_OK) return rc;
-        lce_split_accept(s, h);
-        restart = 0;
-        if (s->t >= t_sw - 1e-12) {
-            restart = 1;
-            t_sw = lce_light_next_switch(p, t_sw + 1e-12);
-        }
-        if (probe) probe(s, ctx);
-    }
-    return LCE_OK;
-}
-
-static char tmpdir[256];
-
-static void mk_tmp(void)
-{
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lce_split_XXXXXX");
-    ck_assert_ptr_nonnull(mkdtemp(tmpdir));
-}
-
-static void rm_tmp(void)
-{
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    ck_assert_int_eq(system(cmd), 0);
-}
-
-static int exists(const char *dir, const char *name)
-{
-    char path[512];
-    struct stat st;
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    return stat(path, &st) == 0;
-}
+#include "util_scene.h"
 
 /* ---- photostress: saturation stress ------------------------------------------------ */
 
@@ -351,7 +289,6 @@ START_TEST(time_loop_does_not_allocate)
     }
 }
 END_TEST
-
 
 /* ---- the defaults are converged -------------------------------------------------------- */
 

@@ -1,0 +1,68 @@
+/* util_scene.c -- see util_scene.h. */
+#include "util_scene.h"
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+
+#include "light.h"
+
+char tmpdir[256];
+
+void load(lce_params *p, const char *scene)
+{
+    char err[512], path[256];
+    snprintf(path, sizeof path, "data/%s.scene", scene);
+    lce_params_defaults(p);
+    ck_assert_msg(lce_params_read_file(p, path, err, sizeof err) == LCE_OK, "%s", err);
+}
+
+void set(lce_params *p, const char *kv)
+{
+    char err[512];
+    ck_assert_msg(lce_params_set(p, kv, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_msg(lce_params_validate(p, err, sizeof err) == LCE_OK, "%s", err);
+}
+
+int run_to(lce_split *s, double t_end, probe_fn probe, void *ctx)
+{
+    const lce_params *p = s->p;
+    int restart = 1;
+    double t_sw = lce_light_next_switch(p, 0.0);
+    while (s->t < t_end - 1e-12) {
+        double h = fmin(p->dt, fmin(t_end, t_sw) - s->t);
+        int rc = lce_split_step(s, h, restart);
+        if (rc != LCE_OK) return rc;
+        lce_split_accept(s, h);
+        restart = 0;
+        if (s->t >= t_sw - 1e-12) {
+            restart = 1;
+            t_sw = lce_light_next_switch(p, t_sw + 1e-12);
+        }
+        if (probe) probe(s, ctx);
+    }
+    return LCE_OK;
+}
+
+void mk_tmp(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/lce_test_XXXXXX");
+    ck_assert_ptr_nonnull(mkdtemp(tmpdir));
+}
+
+void rm_tmp(void)
+{
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    ck_assert_int_eq(system(cmd), 0);
+}
+
+int exists(const char *dir, const char *name)
+{
+    char path[512];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return stat(path, &st) == 0;
+}

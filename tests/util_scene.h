@@ -1,0 +1,26 @@
+/* util_scene.h -- helpers shared by the Check suites that drive the coupled solver:
+ * load a shipped scene, apply a setting, step to a time, scratch directories. */
+#ifndef LCE_TEST_UTIL_SCENE_H
+#define LCE_TEST_UTIL_SCENE_H
+
+#include "split.h"
+
+/* data/NAME.scene over the defaults (asserts it parses). */
+void load(lce_params *p, const char *scene);
+/* One "key=value" through the --set path, then the cross-key validation (asserted). */
+void set(lce_params *p, const char *kv);
+
+/* Fixed steps of p->dt to t_end in-process (no files), landing on every light switch,
+ * restart flagged after each; `probe` (may be NULL) after every accepted step.
+ * Returns the first failure code. */
+typedef void (*probe_fn)(const lce_split *s, void *ctx);
+int run_to(lce_split *s, double t_end, probe_fn probe, void *ctx);
+
+/* A fresh directory under /tmp (into tmpdir), and its removal. */
+extern char tmpdir[256];
+void mk_tmp(void);
+void rm_tmp(void);
+/* DIR/NAME exists. */
+int exists(const char *dir, const char *name);
+
+#endif
