@@ -92,31 +92,33 @@ errors() { # SCENE DIR REF
 # ---- the ladders: "tag|settings" ; REF and REF_HALF last -----------------------------
 ladder() {
   case $1 in
-  photostress) cat <<'EOF'
+  photostress) cat <<'EOF2'
 r1|n_s=6 n_z=3
 r2|n_s=10 n_z=4
-r3|n_s=20 n_z=8
-r4|n_s=40 n_z=16
-REF_HALF|n_s=40 n_z=16 dt=0.025 dt_out=0.025
-REF|n_s=80 n_z=32 dt=0.0125 dt_out=0.0125
-EOF
+r3|n_s=20 n_z=4
+r4|n_s=40 n_z=8
+REF_HALF|n_s=80 n_z=8
+REF|n_s=160 n_z=16 dt=0.025
+EOF2
   ;;
-  bend) cat <<'EOF'
-r1|n_s=6 n_z=3
-r2|n_s=10 n_z=4
+  bend) cat <<'EOF2'
+r1|n_s=8 n_z=4
+r2|n_s=12 n_z=6
 r3|n_s=20 n_z=8
-r4|n_s=40 n_z=16
-REF_HALF|n_s=80 n_z=32 dt=0.025
-REF|n_s=160 n_z=64 dt=0.0125
-EOF
+r4|n_s=32 n_z=8
+r5|n_s=48 n_z=12
+REF_HALF|n_s=80 n_z=16 dt=0.025
+REF|n_s=160 n_z=32 dt=0.0125
+EOF2
   ;;
-  oscill) cat <<'EOF'
-r1|n_s=12 n_z=6 dt=1e-3
-r2|n_s=16 n_z=8 dt=5e-4
-r3|n_s=24 n_z=8 dt=2.5e-4
-REF_HALF|n_s=32 n_z=12 dt=2.5e-4
-REF|n_s=64 n_z=24 dt=1.25e-4
-EOF
+  oscill) cat <<'EOF2'
+r1|n_s=12 dt=5e-4
+r2|n_s=16 dt=5e-4
+r3|n_s=24 dt=2.5e-4
+r4|n_s=32 dt=2.5e-4
+REF_HALF|n_s=48 n_z=8 dt=2.5e-4
+REF|n_s=96 n_z=16 dt=1.25e-4
+EOF2
   ;;
   esac
 }

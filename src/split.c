@@ -184,7 +184,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
     double kscale = 1.0 / p->L;
     int it;
     int converged = 0;
-    double change = INFINITY;
+    double change = INFINITY, dth_prev = INFINITY;
     for (it = 1; it <= p->split_max; it++) {
         lce_light_surface(p, jbar, na, s->lit, s->theta1, s->Js1, s->face1);
         t0 = now();
@@ -227,9 +227,15 @@ int lce_split_step(lce_split *s, double dt, int restart)
         }
         memcpy(s->theta1, th_new, (size_t)na * sizeof(double));
         change = fmax(dk / kmax, dl);
-        /* converged: curvature and stretch stopped changing, or the angle fed to the
-         * light reproduced itself, or the light does not see the angle at all (dark) */
-        if ((it > 1 && change <= p->split_tol) || dth <= p->split_tol * thmax || jbar == 0.0) {
+        /* Converged: curvature and stretch stopped changing, or the angle fed to the
+         * light reproduces itself -- measured, or estimated for the next iteration from
+         * the observed contraction rho of this fixed-point iteration (the remaining
+         * error is at most rho/(1 - rho) times the last change) -- or the light does
+         * not see the angle at all (dark). */
+        double rho = it > 1 ? dth / dth_prev : 1.0;
+        double dth_next = rho < 0.5 ? rho / (1.0 - rho) * dth : dth;
+        dth_prev = dth;
+        if ((it > 1 && change <= p->split_tol) || dth_next <= p->split_tol * thmax || jbar == 0.0) {
             converged = 1;
             break;
         }

@@ -358,7 +358,7 @@ START_TEST(run_with_split_never_converging_halves_then_stops)
 }
 END_TEST
 
-static lce_split *bend_run(const char *split_max, const char *adapt, int *rc)
+static lce_split *bend_run(const char *split_max, const char *adapt, const char *tol, int *rc)
 {
     static lce_params p[2];
     static int which;
@@ -368,6 +368,10 @@ static lce_split *bend_run(const char *split_max, const char *adapt, int *rc)
     set(q, "n_z=4");
     set(q, "dt_shape=0");
     char kv[64];
+    if (tol) {
+        snprintf(kv, sizeof kv, "split_tol=%s", tol);
+        set(q, kv);
+    }
     snprintf(kv, sizeof kv, "split_max=%s", split_max);
     set(q, kv);
     snprintf(kv, sizeof kv, "adapt=%s", adapt);
@@ -387,8 +391,11 @@ START_TEST(run_recovers_from_split_failures_by_halving)
      * dt = 0.05 while the beam bends) fail and are retried at dt/2; the adaptive step
      * grows back after each success.  The run completes with the same answer. */
     int rc_ref, rc;
-    lce_split *ref = bend_run("30", "on", &rc_ref);
-    lce_split *s = bend_run("2", "on", &rc);
+    /* a tight split tolerance: with split_max = 2 the full steps while the beam bends
+     * cannot confirm it (the contraction estimate after two iterations is too large
+     * for 1e-12), the smaller ones can */
+    lce_split *ref = bend_run("30", "on", "1e-12", &rc_ref);
+    lce_split *s = bend_run("2", "on", "1e-12", &rc);
     int n = s->n_s;
     double d = hypot(s->rod->x[n] - ref->rod->x[n], s->rod->y[n] - ref->rod->y[n]);
     fprintf(stderr, "bend split_max=2: rc %d, %ld steps, %ld rejected by the solver (reference %ld steps, "
@@ -412,7 +419,7 @@ START_TEST(fixed_step_returns_to_dt_after_a_rejection)
      * after each accepted step, up to dt).  Stuck at the smallest halved step the run
      * took 9569 steps; coming back it ends on full steps of dt. */
     int rc;
-    lce_split *s = bend_run("2", "off", &rc);
+    lce_split *s = bend_run("2", "off", "1e-9", &rc);
     fprintf(stderr, "fixed dt after rejection: rc %d, %ld steps, %ld rejected, dt_max_used %.3g, last dt %.3g\n",
             rc, s->st.steps, s->st.rejected_steps, s->st.dt_max_used, s->dt_prev);
     ck_assert_int_eq(rc, LCE_OK);
