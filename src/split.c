@@ -513,6 +513,7 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     }
     put(buf, len, &o, "status\t%s\n", status == LCE_OK ? "complete" : lce_strerror(status));
     put(buf, len, &o, "model_rod\t%s\n", p->inertia ? "newmark-average-acceleration" : "quasi-static");
+    put(buf, len, &o, "rod_method\t%s\n", s->rod->method ? s->rod->method : "?");
     put(buf, len, &o, "model_heat\t%s\n", !s->ht ? "off (effects = chemical)" : s->ht->lumped ? "lumped" : "crank-nicolson");
     put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
     put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"
@@ -535,6 +536,8 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     put(buf, len, &o, "split_iters_max\t%d\n", s->st.split_iters_max);
     put(buf, len, &o, "newton_iters\t%ld\n", s->st.newton_iters);
     put(buf, len, &o, "heat_factorizations\t%ld\n", s->ht ? s->ht->n_factor : 0L);
+    put(buf, len, &o, "band_factorizations\t%ld\n", s->rod->n_factor);
+    put(buf, len, &o, "band_solves\t%ld\n", s->rod->n_solve);
     put(buf, len, &o, "dt_min_used\t%.17g\n", s->st.steps ? s->st.dt_min_used : 0.0);
     put(buf, len, &o, "dt_max_used\t%.17g\n", s->st.dt_max_used);
     if (status != LCE_OK && s->fail_stage) {
