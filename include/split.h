@@ -22,6 +22,7 @@
 
 typedef struct {
     long steps, rejected_steps, split_iters, newton_iters;
+    long rod_calls;                        /* rod solves (split passes that reached it) */
     long rejected_error, rejected_solver;  /* by the error test / by a failed stage */
     int split_iters_max;                   /* most split iterations of one step */
     double dt_min_used, dt_max_used;       /* over accepted steps [s] */
@@ -53,6 +54,9 @@ typedef struct {
     double *eps_cs, *kap_cs;  /* strain moments per cross-section [n_all] */
     double *eps_e, *kap_e;    /* their element averages, the rod's input [n_s] */
     double *lam_it, *kap_it;  /* rod stretch / curvature of the previous split iteration */
+    double *kin_prev, *ein_prev; /* the rod's inputs of the previous split iteration [n_s] */
+    double *theta_prev;       /* theta0 of the previous step, for the first guess [n_all] */
+    int have_prev;
     double *y_new, *y_hist;   /* error-estimator vectors [ny], history [3*ny] */
     double *a_old;            /* accelerations at the start of the step [2*(n_s+1)] */
     double t_hist[3];

@@ -43,7 +43,7 @@ void lce_split_free(lce_split *s)
     free(s->theta0); free(s->theta1); free(s->Js0); free(s->Js1);
     free(s->face0); free(s->face1);
     free(s->eps_cs); free(s->kap_cs); free(s->eps_e); free(s->kap_e);
-    free(s->lam_it); free(s->kap_it); free(s->xi); free(s->th_nodes);
+    free(s->lam_it); free(s->kap_it); free(s->kin_prev); free(s->ein_prev); free(s->theta_prev); free(s->xi); free(s->th_nodes);
     free(s->y_new); free(s->y_hist); free(s->a_old);
     free(s);
 }
@@ -109,13 +109,16 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->xi = calloc(2, sizeof(double));
     s->th_nodes = calloc((size_t)n + 1, sizeof(double));
     s->lam_it = calloc((size_t)n, sizeof(double));
+    s->kin_prev = calloc((size_t)n, sizeof(double));
+    s->ein_prev = calloc((size_t)n, sizeof(double));
+    s->theta_prev = calloc(na, sizeof(double));
     s->kap_it = calloc((size_t)n, sizeof(double));
     s->y_new = calloc((size_t)s->ny, sizeof(double));
     s->y_hist = calloc(3 * (size_t)s->ny, sizeof(double));
     s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
     if (!s->S || !s->S_cs || !s->lit || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
         !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
-        !s->y_hist || !s->a_old || !s->eps_e || !s->kap_e || !s->xi || !s->th_nodes)
+        !s->y_hist || !s->a_old || !s->eps_e || !s->kap_e || !s->xi || !s->th_nodes || !s->kin_prev || !s->ein_prev || !s->theta_prev)
         goto fail;
     if (lce_mesh_build(p, s->S) != LCE_OK) goto fail;
     if (s->nq == 1) s->xi[0] = 0.5;
@@ -179,12 +182,16 @@ int lce_split_step(lce_split *s, double dt, int restart)
     const double jbar = lce_light_jbar(p, s->t + 0.5 * dt);
     double t0;
     lce_light_surface(p, jbar, na, s->lit, s->theta0, s->Js0, s->face0);
-    /* first guess of theta(t+dt): the rod's angular velocity, or the previous step's trend */
+    /* first guess of theta(t+dt): the rod's angular velocity and acceleration, or the
+     * trend of the last step (not across a light switch) */
     theta_sections(s, p->inertia ? s->rod->omega : NULL, s->rod->alpha, dt, s->theta1);
+    if (!p->inertia && !restart && s->have_prev)
+        for (int i = 0; i < na; i++)
+            s->theta1[i] += (s->theta0[i] - s->theta_prev[i]) * dt / s->dt_prev;
     double kscale = 1.0 / p->L;
     int it;
     int converged = 0;
-    double change = INFINITY, dth_prev = INFINITY;
+    double change = INFINITY, dth_prev = INFINITY, kscale_in = kscale;
     for (it = 1; it <= p->split_max; it++) {
         lce_light_surface(p, jbar, na, s->lit, s->theta1, s->Js1, s->face1);
         t0 = now();
@@ -202,8 +209,25 @@ int lce_split_step(lce_split *s, double dt, int restart)
         lce_photo_strain(p, na, nz, s->ph->nc, T, s->eps_cs, s->kap_cs);
         if (!all_finite(s->eps_cs, na) || !all_finite(s->kap_cs, na))
             return fail_at(s, "strain moments", dt, NAN, LCE_ENAN);
-        t0 = now();
         element_moments(s);
+        /* Converged before the rod: the strain moments the rod was given last time are
+         * reproduced (to split_tol, relative to the curvature scale), so the rod's answer
+         * to them stands. */
+        if (it > 1) {
+            double din = 0.0;
+            for (int e = 0; e < n; e++) {
+                din = fmax(din, fabs(s->kap_e[e] - s->kin_prev[e]) / kscale_in);
+                din = fmax(din, fabs(s->eps_e[e] - s->ein_prev[e]));
+            }
+            if (din <= p->split_tol) {
+                converged = 1;
+                break;
+            }
+        }
+        memcpy(s->kin_prev, s->kap_e, (size_t)n * sizeof(double));
+        memcpy(s->ein_prev, s->eps_e, (size_t)n * sizeof(double));
+        t0 = now();
+        s->st.rod_calls++;
         rc = lce_rod_step(s->rod, dt, s->eps_e, s->kap_e);
         s->st.t_rod += now() - t0;
         s->st.newton_iters += s->rod->newton_iters;
@@ -227,6 +251,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
         }
         memcpy(s->theta1, th_new, (size_t)na * sizeof(double));
         change = fmax(dk / kmax, dl);
+        kscale_in = kmax;
         /* Converged: curvature and stretch stopped changing, or the angle fed to the
          * light reproduces itself -- measured, or estimated for the next iteration from
          * the observed contraction rho of this fixed-point iteration (the remaining
@@ -256,6 +281,8 @@ void lce_split_accept(lce_split *s, double dt)
         s->a_old[2 * i + 1] = s->rod->ay[i];
     }
     lce_rod_accept(s->rod);
+    memcpy(s->theta_prev, s->theta0, (size_t)s->n_all * sizeof(double));
+    s->have_prev = 1;
     theta_sections(s, NULL, NULL, 0.0, s->theta0);
     s->t += dt;
     s->dt_prev = dt;
@@ -534,6 +561,7 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     put(buf, len, &o, "rejected_by_solver\t%ld\n", s->st.rejected_solver);
     put(buf, len, &o, "split_iters\t%ld\n", s->st.split_iters);
     put(buf, len, &o, "split_iters_max\t%d\n", s->st.split_iters_max);
+    put(buf, len, &o, "rod_calls\t%ld\n", s->st.rod_calls);
     put(buf, len, &o, "newton_iters\t%ld\n", s->st.newton_iters);
     put(buf, len, &o, "heat_factorizations\t%ld\n", s->ht ? s->ht->n_factor : 0L);
     put(buf, len, &o, "band_factorizations\t%ld\n", s->rod->n_factor);
