@@ -608,7 +608,8 @@ static int newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
                   const double *ks, int *iters)
 {
     double rn, rt, dn_prev = -1.0;
-    if (P->lu_ok && (P->lu_dyn != dyn || P->lu_dt != dt)) P->lu_ok = 0;
+    /* the quasi-static Jacobian does not depend on dt; the dynamic one does */
+    if (P->lu_ok && (P->lu_dyn != dyn || (dyn && P->lu_dt != dt))) P->lu_ok = 0;
     int want_j = r->true_newton || !P->lu_ok, rc = LCE_OK;
     if (P->r_at_u && !want_j)
         rn = P->rn_u;
