@@ -112,6 +112,7 @@ REF|n_s=160 n_z=32 dt=0.0125
 EOF2
   ;;
   oscill) cat <<'EOF2'
+r0|n_s=12 dt=1e-3
 r1|n_s=12 dt=5e-4
 r2|n_s=16 dt=5e-4
 r3|n_s=24 dt=2.5e-4
