@@ -38,7 +38,9 @@ ARGS    ?=
 .PHONY: all deps deps-plots run test asan bench plots fuzz clean
 all: $(BIN)
 
-# Install what a fresh Debian lacks (as root), or say exactly what to run.
+# Install what a fresh Debian lacks: .ci/deps.sh asks dpkg-query for each package and,
+# as root, runs apt-get update && apt-get install for the missing ones; otherwise it
+# prints that exact apt-get line and fails.
 deps:
 	@./.ci/deps.sh liblapacke-dev libopenblas-dev check pkg-config
 

@@ -210,6 +210,23 @@ static double res_norm(const rod_priv *P, const double *R, double fmax, double m
     return sqrt(s / P->N);
 }
 
+
+/* Table 1: the clamp rows at S = 0 (and at S = L for clamped-clamped) replace their
+ * equations by identity rows; then the scaled residual norm.  Shared by both assemblers. */
+static int finish_rows(rod_priv *P, const double *u, double *R, lce_band *J, double fmax,
+                       double mmax, double *rn)
+{
+    for (int d = 0; d < 3; d++) clamp_row(P, J, d, R, u[d]);
+    if (P->clamp_end) {
+        const int b = 5 * P->n;
+        clamp_row(P, J, b, R, u[b] - 1.0);
+        clamp_row(P, J, b + 1, R, u[b + 1]);
+        clamp_row(P, J, b + 2, R, u[b + 2]);
+    }
+    *rn = res_norm(P, R, fmax, mmax);
+    return *rn <= 1e300 ? LCE_OK : LCE_ENAN;
+}
+
 /* Residual R (and Jacobian J if not NULL) of the equilibrium equations at u (scaled).
  * Returns the scaled max-norm of R in *rn (translation and rotation rows divided by
  * their force / moment magnitudes), LCE_OK or LCE_ENAN. */
@@ -269,17 +286,7 @@ static int assemble(rod_priv *P, const double *u, const double *eb, const double
                 lce_band_add(J, fr + d, fr + d2, -ds * k.c[d] * k.c[d2] * ia);
         }
     }
-    /* Table 1: clamp at S = 0, and at S = L for clamped-clamped */
-    for (int d = 0; d < 3; d++) clamp_row(P, J, d, R, u[d]);
-    if (P->clamp_end) {
-        const int b = 5 * n;
-        clamp_row(P, J, b, R, u[b] - 1.0);
-        clamp_row(P, J, b + 1, R, u[b + 1]);
-        clamp_row(P, J, b + 2, R, u[b + 2]);
-    }
-    *rn = res_norm(P, R, fmax, mmax);
-    int finite = *rn <= 1e300;
-    return finite ? LCE_OK : LCE_ENAN;
+    return finish_rows(P, u, R, J, fmax, mmax, rn);
 }
 
 /* ---- energy-conserving Newmark step (inertia = on) ----------------------------------- */
@@ -517,16 +524,7 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
             lce_band_add(J, fr + 1, th[k], dot2(dr, w2k[k]) / ds);
         }
     }
-    for (int d = 0; d < 3; d++) clamp_row(P, J, d, R, u[d]);
-    if (P->clamp_end) {
-        const int b = 5 * n;
-        clamp_row(P, J, b, R, u[b] - 1.0);
-        clamp_row(P, J, b + 1, R, u[b + 1]);
-        clamp_row(P, J, b + 2, R, u[b + 2]);
-    }
-    *rn = res_norm(P, R, fmax, mmax);
-    int finite = *rn <= 1e300;
-    return finite ? LCE_OK : LCE_ENAN;
+    return finish_rows(P, u, R, J, fmax, mmax, rn);
 }
 
 /* Axial strain measure D1 - 1 of element e at state u (for N_n = EA (D1 - 1 - eps_bar)). */
