@@ -82,8 +82,10 @@ fuzz: | deps
 	@mkdir -p $(BUILD)/fuzz
 	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude \
 	  -fsanitize=fuzzer,address,undefined tests/fuzz_params.c src/params.c -lm -o $(BUILD)/fuzz/fuzz_params
-	mkdir -p tests/corpus
-	$(BUILD)/fuzz/fuzz_params -max_total_time=$(FUZZ_SECONDS) -max_len=4096 tests/corpus data
+	mkdir -p $(BUILD)/fuzz/corpus
+	# new inputs go to the first (scratch) directory; tests/corpus (minimised, committed)
+	# and data/ only seed it
+	$(BUILD)/fuzz/fuzz_params -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus tests/corpus data
 
 clean:
 	rm -rf build build-asan bin out
