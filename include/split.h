@@ -49,6 +49,7 @@ typedef struct {
     lce_heat *ht;             /* NULL when the heat stage is not modeled */
     lce_rod *rod;
     double *theta0, *theta1;  /* angle at the cross-sections, start / end of step */
+    double *th_new;           /* the angle the rod returned in this split iteration */
     double *Js0, *Js1;        /* entering intensity */
     signed char *face0, *face1;
     double *eps_cs, *kap_cs;  /* strain moments per cross-section [n_all] */

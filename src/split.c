@@ -40,7 +40,7 @@ void lce_split_free(lce_split *s)
     lce_heat_free(s->ht);
     lce_rod_free(s->rod);
     free(s->S); free(s->S_cs); free(s->lit);
-    free(s->theta0); free(s->theta1); free(s->Js0); free(s->Js1);
+    free(s->theta0); free(s->theta1); free(s->th_new); free(s->Js0); free(s->Js1);
     free(s->face0); free(s->face1);
     free(s->eps_cs); free(s->kap_cs); free(s->eps_e); free(s->kap_e);
     free(s->lam_it); free(s->kap_it); free(s->kin_prev); free(s->ein_prev); free(s->theta_prev); free(s->xi); free(s->th_nodes);
@@ -98,6 +98,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->lit = calloc(na, sizeof(double));
     s->theta0 = calloc(na, sizeof(double));
     s->theta1 = calloc(na, sizeof(double));
+    s->th_new = calloc(na, sizeof(double));
     s->Js0 = calloc(na, sizeof(double));
     s->Js1 = calloc(na, sizeof(double));
     s->face0 = calloc(na, 1);
@@ -118,7 +119,8 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
     if (!s->S || !s->S_cs || !s->lit || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
         !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
-        !s->y_hist || !s->a_old || !s->eps_e || !s->kap_e || !s->xi || !s->th_nodes || !s->kin_prev || !s->ein_prev || !s->theta_prev)
+        !s->y_hist || !s->a_old || !s->eps_e || !s->kap_e || !s->xi || !s->th_nodes ||
+        !s->kin_prev || !s->ein_prev || !s->theta_prev || !s->th_new)
         goto fail;
     if (lce_mesh_build(p, s->S) != LCE_OK) goto fail;
     if (s->nq == 1) s->xi[0] = 0.5;
@@ -243,7 +245,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
             s->lam_it[e] = l;
         }
         double thmax = 1.0;
-        double *th_new = s->Js1; /* reuse as scratch: recomputed at the next iteration */
+        double *th_new = s->th_new;
         theta_sections(s, NULL, NULL, 0.0, th_new);
         for (int i = 0; i < na; i++) {
             if (fabs(th_new[i] - s->theta1[i]) > dth) dth = fabs(th_new[i] - s->theta1[i]);
