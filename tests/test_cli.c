@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "params.h"
+#include "util_scene.h"
 
 static char bin[PATH_MAX];      /* absolute path of the program */
 static char root[PATH_MAX];     /* repository root (cwd of the test) */
@@ -30,27 +31,6 @@ typedef struct {
     size_t nout, nerr;
 } result;
 
-static char *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    ck_assert_msg(f != NULL, "cannot open %s", path);
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    ck_assert_ptr_nonnull(buf);
-    size_t r;
-    while ((r = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += r;
-        if (cap - len - 1 == 0) {
-            cap *= 2;
-            buf = realloc(buf, cap);
-            ck_assert_ptr_nonnull(buf);
-        }
-    }
-    fclose(f);
-    buf[len] = '\0';
-    *n = len;
-    return buf;
-}
 
 /* Run the program with args (NULL-terminated, without argv[0]) in directory cwd
  * (NULL: the repository root); stdout and stderr are captured. */
@@ -88,6 +68,7 @@ static result run_in(const char *cwd, const char *const *args)
     r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
     r.out = read_all(po, &r.nout);
     r.err = read_all(pe, &r.nerr);
+    ck_assert_msg(r.out && r.err, "cannot read the captured output of the run");
     unlink(po);
     unlink(pe);
     return r;
@@ -101,7 +82,7 @@ static void result_free(result *r)
     free(r->err);
 }
 
-static int exists(const char *path)
+static int path_exists(const char *path)
 {
     struct stat st;
     return lstat(path, &st) == 0;
@@ -198,7 +179,7 @@ START_TEST(test_bad_command_line)
         assert_refused(&r, what, bad[i].prefix, NULL);
         result_free(&r);
     }
-    ck_assert(!exists("x"));
+    ck_assert(!path_exists("x"));
     /* no arguments at all: status 2, the usage on stderr, nothing on stdout */
     result r = run((const char *[]){NULL});
     ck_assert_int_eq(r.status, 2);
@@ -266,7 +247,7 @@ START_TEST(test_bad_scene)
     assert_refused(&r, b->what, prefix, b->reason);
     result_free(&r);
     snprintf(outdir, sizeof outdir, "%s/out%d", tmp, _i);
-    ck_assert_msg(!exists(outdir), "%s: %s was created", b->what, outdir);
+    ck_assert_msg(!path_exists(outdir), "%s: %s was created", b->what, outdir);
 
     r = run((const char *[]){"params", p, NULL});
     assert_refused(&r, b->what, prefix, b->reason);
@@ -286,7 +267,7 @@ START_TEST(test_default_out_not_created)
     assert_refused(&r, "default out", prefix, "duplicate");
     result_free(&r);
     snprintf(outd, sizeof outd, "%s/out", tmp);
-    ck_assert_msg(!exists(outd), "%s was created", outd);
+    ck_assert_msg(!path_exists(outd), "%s was created", outd);
 }
 END_TEST
 
@@ -308,7 +289,7 @@ START_TEST(test_missing_file_and_directory)
     r = run((const char *[]){"params", p, NULL});
     assert_refused(&r, "params missing file", "", "cannot open");
     result_free(&r);
-    ck_assert(!exists(outdir));
+    ck_assert(!path_exists(outdir));
 }
 END_TEST
 
@@ -330,7 +311,7 @@ START_TEST(test_megabyte_line)
     assert_refused(&r, "1 MB line", prefix, "value too long");
     ck_assert_uint_lt(r.nerr, 4096);
     result_free(&r);
-    ck_assert(!exists(outdir));
+    ck_assert(!path_exists(outdir));
 }
 END_TEST
 
@@ -360,7 +341,7 @@ START_TEST(test_bad_set)
                                         bad[i].arg, "--out", outdir, NULL});
         assert_refused(&r, bad[i].arg, prefix, bad[i].reason);
         result_free(&r);
-        ck_assert_msg(!exists(outdir), "--set %s: %s was created", bad[i].arg, outdir);
+        ck_assert_msg(!path_exists(outdir), "--set %s: %s was created", bad[i].arg, outdir);
         /* the --set=key=value spelling and `params` refuse it the same way */
         char joined[128];
         snprintf(joined, sizeof joined, "--set=%s", bad[i].arg);

@@ -17,6 +17,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "util_scene.h"
+
 static char bin[PATH_MAX];
 static char root[PATH_MAX];
 static char tmp[PATH_MAX];
@@ -39,34 +41,7 @@ static void teardown(void)
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
 }
 
-static char *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) { *n = 0; return NULL; }
-    size_t cap = 1 << 16, len = 0, r;
-    char *buf = malloc(cap);
-    ck_assert_ptr_nonnull(buf);
-    while ((r = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += r;
-        if (cap - len - 1 == 0) {
-            cap *= 2;
-            buf = realloc(buf, cap);
-            ck_assert_ptr_nonnull(buf);
-        }
-    }
-    fclose(f);
-    buf[len] = '\0';
-    *n = len;
-    return buf;
-}
 
-static int exists(const char *dir, const char *name)
-{
-    char path[PATH_MAX + 64];
-    struct stat st;
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    return stat(path, &st) == 0;
-}
 
 /* Start the program (args NULL-terminated, without argv[0]) in the repository root with
  * stdout/stderr into files of the scratch directory.  Returns the pid. */

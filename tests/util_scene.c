@@ -66,3 +66,24 @@ int exists(const char *dir, const char *name)
     snprintf(path, sizeof path, "%s/%s", dir, name);
     return stat(path, &st) == 0;
 }
+
+char *read_all(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) { *n = 0; return NULL; }
+    size_t cap = 1 << 16, len = 0, r;
+    char *buf = malloc(cap);
+    ck_assert_ptr_nonnull(buf);
+    while ((r = fread(buf + len, 1, cap - len - 1, f)) > 0) {
+        len += r;
+        if (cap - len - 1 == 0) {
+            cap *= 2;
+            buf = realloc(buf, cap);
+            ck_assert_ptr_nonnull(buf);
+        }
+    }
+    fclose(f);
+    buf[len] = '\0';
+    *n = len;
+    return buf;
+}

@@ -22,5 +22,7 @@ void mk_tmp(void);
 void rm_tmp(void);
 /* DIR/NAME exists. */
 int exists(const char *dir, const char *name);
+/* The whole file, NUL-terminated (malloc'ed, *n bytes), or NULL if it cannot be opened. */
+char *read_all(const char *path, size_t *n);
 
 #endif
