@@ -26,12 +26,14 @@ int lce_sptri_factor(lce_sptri *t);
 int lce_sptri_solve(lce_sptri *t, double *B, int nrhs, int ldb);
 
 /* General banded matrix with kl sub- and ku super-diagonals: LU with partial pivoting
- * (dgbtrf), solves by dgbtrs.  Storage ab is (2*kl+ku+1) x n column-major as dgbtrf
- * wants it; use lce_band_add() / lce_band_ref() with ordinary (i, j) indices. */
+ * (dgbtrf), solves by written-out substitution with its factors (see linalg.c).
+ * Storage ab is (2*kl+ku+1) x n column-major as dgbtrf wants it; use lce_band_add() /
+ * lce_band_ref() with ordinary (i, j) indices. */
 typedef struct {
     int n, kl, ku, ldab;
     double *ab;
     int *ipiv;
+    double *rdiag;       /* 1/U(j,j) after lce_band_factor (0 for a zero pivot) */
     long n_factor, n_solve;
 } lce_band;
 

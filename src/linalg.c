@@ -51,7 +51,8 @@ lce_band *lce_band_alloc(int n, int kl, int ku)
     b->ldab = 2 * kl + ku + 1;
     b->ab = calloc((size_t)b->ldab * (size_t)n, sizeof *b->ab);
     b->ipiv = calloc((size_t)n, sizeof *b->ipiv);
-    if (!b->ab || !b->ipiv) { lce_band_free(b); return NULL; }
+    b->rdiag = calloc((size_t)n, sizeof *b->rdiag);
+    if (!b->ab || !b->ipiv || !b->rdiag) { lce_band_free(b); return NULL; }
     return b;
 }
 
@@ -60,6 +61,7 @@ void lce_band_free(lce_band *b)
     if (!b) return;
     free(b->ab);
     free(b->ipiv);
+    free(b->rdiag);
     free(b);
 }
 
@@ -83,13 +85,48 @@ void lce_band_matvec(const lce_band *b, const double *x, double *y)
 int lce_band_factor(lce_band *b)
 {
     b->n_factor++;
-    return (int)LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, b->n, b->n, b->kl, b->ku, b->ab,
-                                    b->ldab, b->ipiv);
+    int info = (int)LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, b->n, b->n, b->kl, b->ku, b->ab,
+                                        b->ldab, b->ipiv);
+    /* reciprocals of U's diagonal for the solves (0 marks a zero pivot, info > 0) */
+    for (int j = 0; j < b->n; j++) {
+        double u = b->ab[(b->kl + b->ku) + (long)j * b->ldab];
+        b->rdiag[j] = u != 0.0 ? 1.0 / u : 0.0;
+    }
+    return info;
 }
 
+/* Forward and back substitution with dgbtrf's factors, written out: dgbtrs makes one
+ * BLAS call (dswap/dger, then dtbsv's daxpy) per column, which at the rod's size
+ * (n ~ 80, kl = ku = 5) costs 2.2-3.0 us a solve against 0.8-1.1 us here (make bench's
+ * machine, micro-benchmark quoted in README).  The operations of dgbtrs in its order
+ * (L^-1 with the row interchanges of ipiv, then U^-1 with its kl + ku superdiagonals),
+ * except that U's diagonal is applied as the reciprocal kept at factor time (the
+ * division was the latency of the back substitution): results agree with dgbtrs to
+ * round-off (tests/test_linalg.c). */
 int lce_band_solve(lce_band *b, double *B, int nrhs, int ldb)
 {
+    const int n = b->n, kl = b->kl, kd = b->kl + b->ku, ld = b->ldab;
+    if (n < 0 || nrhs < 0 || ldb < (n > 1 ? n : 1)) return -1;
     b->n_solve++;
-    return (int)LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', b->n, b->kl, b->ku, nrhs, b->ab,
-                                    b->ldab, b->ipiv, B, ldb);
+    for (int r = 0; r < nrhs; r++) {
+        double *x = B + (long)r * ldb;
+        for (int j = 0; j < n - 1; j++) {      /* L: unit lower, kl multipliers a column */
+            const int lm = kl < n - 1 - j ? kl : n - 1 - j, l = b->ipiv[j] - 1;
+            const double xj = x[l];
+            if (l != j) {
+                x[l] = x[j];
+                x[j] = xj;
+            }
+            const double *c = b->ab + kd + 1 + (long)j * ld;
+            for (int i = 0; i < lm; i++) x[j + 1 + i] -= xj * c[i];
+        }
+        for (int j = n - 1; j >= 0; j--) {     /* U: upper, kl + ku superdiagonals */
+            const double *c = b->ab + (long)j * ld;
+            if (b->rdiag[j] == 0.0) return j + 1;   /* singular U (dgbtrf reported it) */
+            const double xj = x[j] * b->rdiag[j];
+            x[j] = xj;
+            for (int i = j - kd < 0 ? 0 : j - kd; i < j; i++) x[i] -= xj * c[kd + i - j];
+        }
+    }
+    return 0;
 }
