@@ -302,9 +302,37 @@ static void hinv(double d, double *h, double *h1, double *h2)
 }
 
 /* Divided difference H = (h(d1) - h(d0))/(d1 - d0) = int_0^1 h'(d0 + tau (d1 - d0)) dtau
- * by 4-point Gauss (error ~ |d1 - d0|^8, no cancellation) and dH/dd1. */
+ * of h(d) = d/sin(d), and, if H1 != NULL, dH/dd1.  For |d0|, |d1| < 0.3 (the usual case)
+ * from the series h = sum_k HC[k] x^k, x = d^2, exact in the limit d0 -> d1:
+ *   H = (d0 + d1) sum_k HC[k] G_k,  G_k = (x1^k - x0^k)/(x1 - x0)
+ * with G_0 = 0, G_1 = 1, G_k = (x0 + x1) G_(k-1) - x0 x1 G_(k-2) (no cancellation);
+ * else by 4-point Gauss on h' (error ~ |d1 - d0|^8). */
 static void hdiv(double d0, double d1, double *H, double *H1)
 {
+    static const double HC[10] = {0.0, 1.0 / 6, 7.0 / 360, 31.0 / 15120, 127.0 / 604800,
+                                  2.13360456416011963e-05, 2.16334744277865964e-06,
+                                  2.19232713445676397e-07, 2.22139308539204141e-08,
+                                  2.25076747955678672e-09};
+    const double x0 = d0 * d0, x1 = d1 * d1;
+    if (x0 < 0.09 && x1 < 0.09) {
+        /* truncation sum_{k>K} HC[k] 2k |d|^(2k-1): < 6e-19 (K = 9, |d| < 0.3),
+         * < 4e-19 (K = 6, |d| < 0.1) */
+        const int K = (x0 < 0.01 && x1 < 0.01) ? 6 : 9;
+        const double sa = x0 + x1, pb = x0 * x1;
+        double g2 = 0.0, g1 = 1.0, q2 = 0.0, q1 = 0.0, a = HC[1], b = 0.0;
+        for (int k = 2; k <= K; k++) {   /* g = G_k, q = dG_k/dx1 */
+            const double g = sa * g1 - pb * g2, q = g1 + sa * q1 - x0 * g2 - pb * q2;
+            a += HC[k] * g;
+            b += HC[k] * q;
+            g2 = g1;
+            g1 = g;
+            q2 = q1;
+            q1 = q;
+        }
+        *H = (d0 + d1) * a;
+        if (H1) *H1 = a + 2.0 * d1 * (d0 + d1) * b;
+        return;
+    }
     static const double X[4] = {0.0694318442029737, 0.3300094782075719,
                                 0.6699905217924281, 0.9305681557970263};
     static const double W[4] = {0.1739274225687269, 0.3260725774312731,
@@ -317,7 +345,7 @@ static void hdiv(double d0, double d1, double *H, double *H1)
         b += W[k] * X[k] * h2;
     }
     *H = a;
-    *H1 = b;
+    if (H1) *H1 = b;
 }
 
 static inline void rot90(const double *a, double *b) { b[0] = -a[1]; b[1] = a[0]; }
@@ -380,6 +408,9 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
         sinc3(d1, &s, &sp, &spp);
         const double h1 = 1.0 / s, h1p = -sp / (s * s);
         const double t1[2] = {cos(m1), sin(m1)}, n1[2] = {-t1[1], t1[0]};
+        /* quantities only the Jacobian needs (theta-derivatives) are skipped in the
+         * residual-only calls of modified Newton (jac = 0) */
+        const int jac = J != NULL;
         chord k1;   /* c = sinc(d1) t(m1) and its theta-derivatives (as chord_eval) */
         for (int j = 0; j < 2; j++) {
             k1.c[j] = s * t1[j];
@@ -401,8 +432,8 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
         double wb[2] = {0.5 * (h0 * t0[0] + w1[0]), 0.5 * (h0 * t0[1] + w1[1])};
         double W2 = dot2(wb, wb), u1[2] = {wb[0] / W2, wb[1] / W2}, u2[2];
         rot90(u1, u2);
-        double u1k[2][2], u2k[2][2];
-        for (int k = 0; k < 2; k++) {
+        double u1k[2][2] = {{0}}, u2k[2][2] = {{0}};
+        for (int k = 0; jac && k < 2; k++) {
             double pw = 0.5 * dot2(wb, w1k[k]);
             for (int j = 0; j < 2; j++)
                 u1k[k][j] = 0.5 * w1k[k][j] / W2 - 2.0 * wb[j] * pw / (W2 * W2);
@@ -422,8 +453,8 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
             dbk[1][j] = 0.5 * ds * lam1 * k1.cb[j] + dbN[j] * Nmk[1];
         }
         /* discrete gradient of w: What_jk = (-/+ P_j + Q_j)/2 */
-        double H, H1;
-        hdiv(d0, d1, &H, &H1);
+        double H, H1 = 0.0;
+        hdiv(d0, d1, &H, jac ? &H1 : NULL);
         const double phi = 0.5 * (m1 - m0);
         double sg, sg1, sg2;
         sinc3(phi, &sg, &sg1, &sg2);
@@ -449,6 +480,8 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
             Qj[0][j] = hb * sg * nm[j];
             Pj[1][j] = H * nb[j];
             Qj[1][j] = -hb * sg * tm[j];
+        }
+        for (int j = 0; jac && j < 2; j++) {
             dPm[0][j] = 0.5 * H * n1[j];
             dPd[0][j] = H1 * tb_[j];
             dQm[0][j] = 0.5 * hb * (sg1 * nm[j] - sg * tm[j]);
@@ -465,7 +498,7 @@ static int assemble_ec(rod_priv *P, const double *u, double dt, const double *eb
                 double sk = k ? 1.0 : -1.0;
                 for (int x = 0; x < 2; x++) {
                     Wh[j][k][x] = 0.5 * (sk * Pj[j][x] + Qj[j][x]);
-                    for (int l = 0; l < 2; l++) {
+                    for (int l = 0; jac && l < 2; l++) {
                         double sl = l ? 1.0 : -1.0;
                         double dP = 0.5 * dPm[j][x] + 0.5 * sl * dPd[j][x];
                         double dQ = 0.5 * dQm[j][x] + 0.5 * sl * dQd[j][x];
