@@ -2,10 +2,12 @@
  * equilibrium or Newmark (average acceleration) dynamics, Newton with an analytic
  * Jacobian in LAPACK band storage, banded LU (linalg.h).
  *
- * Input per element e (between nodes e and e+1): spontaneous extension eps_bar[e] =
- * <eps_p> and spontaneous curvature kappa_s[e] = (A/I)<-z eps_p>, element averages.
- * Output: nodal shape (x, y, theta), element stretch, curvature, internal force f and
- * moment M, energies.  Discretization: see rod.c's header.
+ * Input per cross-section (nq = quad_s of them per element e, between nodes e and e+1,
+ * at nq e + q): spontaneous extension eps_bar = <eps_p> and spontaneous curvature
+ * kappa_s = (A/I)<-z eps_p>.  The linear-theta element takes their element means; the
+ * quasi-static clamped-free closed form with nq = 2 uses them at 4th order along S.
+ * Output: nodal shape (x, y, theta), the angle at the cross-sections, element stretch,
+ * curvature, internal force f and moment M, energies.  Discretization: see rod.c.
  */
 #ifndef LCE_ROD_H
 #define LCE_ROD_H
@@ -21,6 +23,8 @@ typedef struct {
     double *S;                  /* node reference coordinates [m] [n_s+1] */
     /* state at the end of the step being computed (after lce_rod_step) */
     double *x, *y, *theta;      /* nodes [m], [rad] */
+    double *theta_q;            /* [nq n_s] angle at the cross-sections [rad] (what the
+                                 * light sees: eqs. 14-15) */
     double *vx, *vy, *omega;    /* nodal velocities [m/s], [rad/s] (0 when quasi-static) */
     double *ax, *ay, *alpha;    /* nodal accelerations [m/s^2], [rad/s^2] (dynamic mode) */
     double *fx, *fy;            /* internal force per element [N] (f of eq. 8) */
@@ -44,7 +48,8 @@ typedef struct {
 
 /* Step methods (a method table in rod.c, selected once at alloc):
  *   LCE_ROD_EXACT_CF  quasi-static, clamped-free, no gravity: f = 0 by statics, the
- *                     discrete solution in closed form (no Newton, no LU);
+ *                     discrete solution in closed form (no Newton, no LU); with nq = 2
+ *                     a 4th-order quadrature of eqs. (6)-(7) instead;
  *   LCE_ROD_STATIC    quasi-static Newton on the equilibrium equations;
  *   LCE_ROD_NEWMARK   energy-conserving Newmark step (inertia = on). */
 typedef enum { LCE_ROD_AUTO = 0, LCE_ROD_EXACT_CF, LCE_ROD_STATIC, LCE_ROD_NEWMARK } lce_rod_method;
@@ -57,7 +62,7 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s);
 void lce_rod_free(lce_rod *r);
 
 /* Solve for the state at t + dt from the accepted state at t: equilibrium with the given
- * eps_bar, kappa_s (inertia = off; dt is then unused), or one Newmark step
+ * section values eps_bar, kappa_s [nq n_s] (inertia = off; dt is then unused), or one Newmark step
  * (inertia = on; dt [s]).  May be called many times for one step (staggered iteration);
  * each call restarts from the accepted state, using the last result as Newton's initial
  * guess.  In dynamic mode the very first call also makes the initial accelerations and

@@ -52,10 +52,10 @@ typedef struct {
     double *th_new;           /* the angle the rod returned in this split iteration */
     double *Js0, *Js1;        /* entering intensity */
     signed char *face0, *face1;
-    double *eps_cs, *kap_cs;  /* strain moments per cross-section [n_all] */
-    double *eps_e, *kap_e;    /* their element averages, the rod's input [n_s] */
+    double *eps_cs, *kap_cs;  /* strain moments per cross-section [n_all]; the first
+                               * n_cs are the rod's input */
     double *lam_it, *kap_it;  /* rod stretch / curvature of the previous split iteration */
-    double *kin_prev, *ein_prev; /* the rod's inputs of the previous split iteration [n_s] */
+    double *kin_prev, *ein_prev; /* the rod's inputs of the previous split iteration [n_cs] */
     double *theta_prev;       /* theta0 of the previous step, for the first guess [n_all] */
     int have_prev;
     double *y_new, *y_hist;   /* error-estimator vectors [ny], history [3*ny] */

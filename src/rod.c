@@ -118,7 +118,12 @@ typedef struct rod_priv {
     double *v, *acc;      /* [3(n+1)] nodal velocity / acceleration at n+1 (scaled) */
     double *v_acc, *a_acc;/* [3(n+1)] accepted */
     double *R, *du, *ut;  /* [N] scratch */
-    double *eb_acc, *ks_acc, *eb_cur, *ks_cur, *eb_sub, *ks_sub; /* [n] inputs */
+    double *eb_acc, *ks_acc, *eb_cur, *ks_cur, *eb_sub, *ks_sub; /* [n] element means */
+    int nq;               /* cross-sections per element (quad_s): inputs come per section */
+    double xi[2];         /* their element coordinates (midpoint, or 2-point Gauss) */
+    double *ebq, *ksq;    /* [nq n] section inputs of the current call */
+    double *thq, *thq_acc;/* [nq n] angle at the sections: current, accepted */
+    int hi;               /* closed form of 4th order along S (EXACT_CF with nq = 2) */
     double dt_cur;        /* scaled dt of the last call */
     lce_band *J;
     double *N_cur, *Q_cur, *N_acc, *Q_acc; /* [n] dynamic: axial force at n+1, shear */
@@ -713,6 +718,14 @@ static int newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
 
 /* ---- output ------------------------------------------------------------------------- */
 
+/* theta at the cross-sections of a linear-theta element state u */
+static void sections_linear(const rod_priv *P, const double *u, double *thq)
+{
+    for (int e = 0; e < P->n; e++)
+        for (int q = 0; q < P->nq; q++)
+            thq[P->nq * e + q] = (1.0 - P->xi[q]) * u[5 * e + 2] + P->xi[q] * u[5 * e + 7];
+}
+
 static void publish(lce_rod *r, rod_priv *P, const double *eb, const double *ks)
 {
     const int n = P->n;
@@ -756,6 +769,8 @@ static void publish(lce_rod *r, rod_priv *P, const double *eb, const double *ks)
         r->M[e] = Mt * P->Es;
         ee += ds * (0.5 * Mt * Mt + 0.5 * fc * fc / P->a);
     }
+    if (!P->hi) sections_linear(P, u, P->thq);
+    memcpy(r->theta_q, P->thq, (size_t)(P->nq * n) * sizeof(double));
     r->E_kin = ek * P->Es;
     r->E_el = ee * P->Es;
     r->E_grav = eg * P->Es;
@@ -795,6 +810,11 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
     for (size_t k = 0; k < sizeof node3 / sizeof *node3; k++)
         fail |= !(*node3[k] = calloc((size_t)(3 * nn), sizeof(double)));
     fail |= !(P->pre = calloc((size_t)(PRE * n), sizeof(double)));
+    P->nq = p->quad_s == 2 ? 2 : 1;
+    const size_t nqn = (size_t)(P->nq * n);
+    fail |= !(r->theta_q = calloc(nqn, sizeof(double))) | !(P->ebq = calloc(nqn, sizeof(double))) |
+            !(P->ksq = calloc(nqn, sizeof(double))) | !(P->thq = calloc(nqn, sizeof(double))) |
+            !(P->thq_acc = calloc(nqn, sizeof(double)));
     P->J = lce_band_alloc(N, KB, KB);
     if (fail || !P->J) { lce_rod_free(r); return NULL; }
 
@@ -833,6 +853,13 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
     memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
     memcpy(P->eb_cur, P->eb_acc, (size_t)n * sizeof(double));
     memcpy(P->ks_cur, P->ks_acc, (size_t)n * sizeof(double));
+    if (P->nq == 1) P->xi[0] = 0.5;
+    else {
+        P->xi[0] = 0.5 - 0.5 / sqrt(3.0);
+        P->xi[1] = 0.5 + 0.5 / sqrt(3.0);
+    }
+    sections_linear(P, P->u_acc, P->thq_acc);   /* the arc: theta linear in S */
+    memcpy(P->thq, P->thq_acc, nqn * sizeof(double));
     P->need_init = P->dyn;
     P->fresh = 1;
     lce_rod_set_method(r, LCE_ROD_AUTO);
@@ -846,13 +873,13 @@ void lce_rod_free(lce_rod *r)
     if (!r) return;
     rod_priv *P = r->priv;
     double *all[] = {r->S, r->x, r->y, r->theta, r->vx, r->vy, r->omega, r->ax, r->ay,
-                     r->alpha, r->fx, r->fy, r->stretch, r->kappa, r->M};
+                     r->alpha, r->fx, r->fy, r->stretch, r->kappa, r->M, r->theta_q};
     for (size_t k = 0; k < sizeof all / sizeof *all; k++) free(all[k]);
     if (P) {
         double *pa[] = {P->ds, P->m, P->Jr, P->u, P->u_acc, P->v, P->acc, P->v_acc,
                         P->a_acc, P->R, P->du, P->ut, P->uh1, P->uh2, P->eb_acc, P->ks_acc, P->eb_cur,
                         P->ks_cur, P->eb_sub, P->ks_sub, P->N_cur, P->Q_cur, P->N_acc,
-                        P->Q_acc, P->pre};
+                        P->Q_acc, P->pre, P->ebq, P->ksq, P->thq, P->thq_acc};
         for (size_t k = 0; k < sizeof pa / sizeof *pa; k++) free(pa[k]);
         lce_band_free(P->J);
         free(P);
@@ -922,6 +949,51 @@ typedef struct rod_method {
     int dyn;           /* uses inertia (Newmark) */
 } rod_method;
 
+/* Closed form of 4th order along S (quad_s = 2, EXACT_CF): with f = 0, eqs. (6)-(7) are
+ * theta' = kappa_s, r' = (1 + eps_bar) t(theta).  On each element kappa_s and eps_bar are
+ * interpolated linearly through their values at the two Gauss sections xi+-, so
+ *   theta(xi) = theta_a + dS [kbar xi + sqrt(3) (k2 - k1) (xi^2 - xi)/2],
+ *   theta_b = theta_a + dS kbar   (2-point Gauss: exact for cubic kappa_s),
+ * and r_b - r_a = dS int_0^1 (1 + eps) t(theta) dxi by 3-point Gauss.  The interpolation
+ * error of theta is odd about the element midpoint, so it cancels in both rules at leading
+ * order: tip error O(dS^4) (measured in test_rod.c).  The angle the light sees at the
+ * sections is theta(xi+-) = theta_a + dS [kbar xi+- - sqrt(3) (k2 - k1)/12].  A uniform
+ * kappa_s is no longer integrated exactly (3-point Gauss on the arc: relative error
+ * ~ (dS kappa)^6/2e6, 6e-12 at dS kappa = 0.15). */
+static int solve_exact_cf4(lce_rod *r, rod_priv *P)
+{
+    static const double G3X[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+    static const double G3W[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+    const double r3 = sqrt(3.0), L = P->L;
+    double *u = P->u;
+    u[0] = u[1] = u[2] = 0.0;
+    int finite = 1;
+    for (int e = 0; e < P->n; e++) {
+        const int a = 5 * e;
+        const double ds = P->ds[e], k1 = P->ksq[2 * e] * L, k2 = P->ksq[2 * e + 1] * L;
+        const double e1 = P->ebq[2 * e], e2 = P->ebq[2 * e + 1];
+        const double kb = 0.5 * (k1 + k2), dk = r3 * (k2 - k1), eb = 0.5 * (e1 + e2), de = r3 * (e2 - e1);
+        double dx = 0.0, dy = 0.0;
+        for (int g = 0; g < 3; g++) {
+            const double x = G3X[g], th = u[a + 2] + ds * (kb * x + 0.5 * dk * (x * x - x));
+            const double w = G3W[g] * ds * (1.0 + eb + de * (x - 0.5));
+            dx += w * cos(th);
+            dy += w * sin(th);
+        }
+        u[a + 3] = u[a + 4] = 0.0;
+        u[a + 5] = u[a] + dx;
+        u[a + 6] = u[a + 1] + dy;
+        u[a + 7] = u[a + 2] + ds * kb;
+        for (int q = 0; q < 2; q++)
+            P->thq[2 * e + q] = u[a + 2] + ds * (kb * P->xi[q] - dk / 12.0);
+        finite &= isfinite(u[a + 5]) && isfinite(u[a + 6]) && isfinite(u[a + 7]);
+    }
+    r->n_hist = 1;
+    r->res_hist[0] = 0.0;
+    r->residual = 0.0;
+    return finite ? LCE_OK : LCE_ENAN;
+}
+
 /* Quasi-static clamped-free without gravity: the translation rows (8) with f_n = 0 at
  * the free end give f_e = 0 for every element (f' = 0, f(L) = 0), hence M_e = 0 by the
  * rotation rows (9), kappa_e = kappa_s_e by (11), theta by cumulative sums and r by the
@@ -933,6 +1005,7 @@ static int solve_exact_cf(lce_rod *r, rod_priv *P, double dts, const double *eb,
     (void)dts;
     (void)iters;
     double *u = P->u;
+    if (P->hi) return solve_exact_cf4(r, P);
     const double L = P->L;
     u[0] = u[1] = u[2] = 0.0;
     int finite = 1;
@@ -1013,9 +1086,28 @@ int lce_rod_set_method(lce_rod *r, lce_rod_method m)
     if (m == LCE_ROD_EXACT_CF && (P->clamp_end || r->p->gravity != 0.0)) return LCE_EARG;
     P->meth = &METHODS[m];
     r->method = P->meth->name;
+    P->hi = m == LCE_ROD_EXACT_CF && P->nq == 2;
+    if (P->hi) r->method = "quasi-static-exact-f0-order4";
     P->lu_ok = 0;
     P->j_at_u = 0;
     return LCE_OK;
+}
+
+/* Element means of the section inputs: the midpoint value (nq = 1) or the 2-point Gauss
+ * mean (nq = 2), what the linear-theta element takes (eqs. 10-11). */
+static void element_means(const rod_priv *P, const double *ebq, const double *ksq, double *eb,
+                          double *ks)
+{
+    const int nq = P->nq;
+    for (int e = 0; e < P->n; e++) {
+        double a = 0.0, b = 0.0;
+        for (int q = 0; q < nq; q++) {
+            a += ebq[nq * e + q];
+            b += ksq[nq * e + q];
+        }
+        eb[e] = a / nq;
+        ks[e] = b / nq;
+    }
 }
 
 int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s)
@@ -1025,13 +1117,15 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
     int rc, iters = 0;
     const double dts = dt / P->T0;
     if (dyn && !(dts > 0)) return LCE_EARG;  /* before any state change */
-    memcpy(P->eb_cur, eps_bar, (size_t)n * sizeof *eps_bar);
-    memcpy(P->ks_cur, kappa_s, (size_t)n * sizeof *kappa_s);
+    memcpy(P->ebq, eps_bar, (size_t)(P->nq * n) * sizeof *eps_bar);
+    memcpy(P->ksq, kappa_s, (size_t)(P->nq * n) * sizeof *kappa_s);
+    element_means(P, eps_bar, kappa_s, P->eb_cur, P->ks_cur);
+    const double *eb = P->eb_cur, *ks = P->ks_cur;
     if (P->need_init) {   /* N_0 = EA (eps - eps_bar) of the initial shape, eq. (10) */
         for (int e = 0; e < n; e++) {
-            P->eb_acc[e] = eps_bar[e];
-            P->ks_acc[e] = kappa_s[e];
-            P->N_acc[e] = P->a * (axial_strain(P, P->u_acc, e) - eps_bar[e]);
+            P->eb_acc[e] = eb[e];
+            P->ks_acc[e] = ks[e];
+            P->N_acc[e] = P->a * (axial_strain(P, P->u_acc, e) - eb[e]);
             P->Q_acc[e] = 0.0;
         }
         P->need_init = 0;
@@ -1045,18 +1139,18 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
                 for (int d = 0; d < 3; d++) P->u[5 * i + d] += dts * P->v_acc[3 * i + d];
         if (P->bad) P->lu_ok = 0;
         if (dyn) prep_step(P);
-        if (P->meth->solve != solve_exact_cf && !P->bad) predict(P, dyn, dts, eps_bar, kappa_s);
+        if (P->meth->solve != solve_exact_cf && !P->bad) predict(P, dyn, dts, eb, ks);
     }
     P->dt_cur = dts;
     P->fresh = 0;
     r->load_substeps = 1;
-    rc = P->meth->solve(r, P, dts, eps_bar, kappa_s, &iters);
+    rc = P->meth->solve(r, P, dts, eb, ks, &iters);
     r->newton_iters = iters;
     r->newton_total += iters;
     P->bad = rc != LCE_OK;
     if (rc) return rc;
-    if (dyn) finish_dynamic(P, dts, eps_bar);
-    publish(r, P, eps_bar, kappa_s);
+    if (dyn) finish_dynamic(P, dts, eb);
+    publish(r, P, eb, ks);
     return LCE_OK;
 }
 
@@ -1076,6 +1170,7 @@ void lce_rod_accept(lce_rod *r)
     memcpy(P->ks_acc, P->ks_cur, (size_t)P->n * sizeof *P->ks_acc);
     memcpy(P->N_acc, P->N_cur, (size_t)P->n * sizeof *P->N_acc);
     memcpy(P->Q_acc, P->Q_cur, (size_t)P->n * sizeof *P->Q_acc);
+    memcpy(P->thq_acc, P->thq, (size_t)(P->nq * P->n) * sizeof *P->thq);
     P->fresh = 1;
 }
 
@@ -1089,6 +1184,7 @@ void lce_rod_reject(lce_rod *r)
     memcpy(P->ks_cur, P->ks_acc, (size_t)P->n * sizeof *P->ks_cur);
     memcpy(P->N_cur, P->N_acc, (size_t)P->n * sizeof *P->N_cur);
     memcpy(P->Q_cur, P->Q_acc, (size_t)P->n * sizeof *P->Q_cur);
+    memcpy(P->thq, P->thq_acc, (size_t)(P->nq * P->n) * sizeof *P->thq);
     P->fresh = 1;
     P->bad = 0;
     publish(r, P, P->eb_acc, P->ks_acc);
@@ -1109,5 +1205,6 @@ int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kap
     double rn, dts = dt / P->T0;
     int dyn = P->dyn && dts > 0;
     if (dyn) prep_step(P);
-    return evaluate(P, u, dyn, dts, eps_bar, kappa_s, res, jac, &rn);
+    element_means(P, eps_bar, kappa_s, P->eb_sub, P->ks_sub);   /* scratch */
+    return evaluate(P, u, dyn, dts, P->eb_sub, P->ks_sub, res, jac, &rn);
 }

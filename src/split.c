@@ -1,7 +1,8 @@
 /* split.c -- staggered coupling of light/photochemistry, heat and rod; the time loop.
  *
- * Cross-sections: the midpoint of each element (the rod takes element averages of the
- * spontaneous strains, eqs. 10-11) plus one probe section at probe_S for the history.
+ * Cross-sections: quad_s per element, the midpoint or the two Gauss points (the rod takes
+ * the spontaneous strains there, eqs. 10-11, and returns the angle there), plus one probe
+ * section at probe_S for the history.
  * Step [t, t+dt], iteration k:
  *   theta1 (guess: extrapolated)  -> light: Jsurf at t and t+dt (eqs. 14-15)
  *   photochemistry (eqs. 2, 4, 5) -> n_c(t+dt), H averaged over the step
@@ -42,42 +43,30 @@ void lce_split_free(lce_split *s)
     free(s->S); free(s->S_cs); free(s->lit);
     free(s->theta0); free(s->theta1); free(s->th_new); free(s->Js0); free(s->Js1);
     free(s->face0); free(s->face1);
-    free(s->eps_cs); free(s->kap_cs); free(s->eps_e); free(s->kap_e);
+    free(s->eps_cs); free(s->kap_cs);
     free(s->lam_it); free(s->kap_it); free(s->kin_prev); free(s->ein_prev); free(s->theta_prev); free(s->xi); free(s->th_nodes);
     free(s->y_new); free(s->y_hist); free(s->a_old);
     free(s);
 }
 
-/* theta at the cross-sections from the rod's nodal angles, or with om != NULL their
- * Taylor prediction dt ahead, theta + dt omega + dt^2/2 alpha (the first guess of a
- * dynamic step).  theta is linear in each element (rod.h); cross-section q of element
- * e sits at xi[q]. */
+/* theta at the cross-sections: the rod's (rod.h), or with om != NULL the Taylor
+ * prediction dt ahead of its nodal angles, theta + dt omega + dt^2/2 alpha (the first
+ * guess of a dynamic step), interpolated linearly (cross-section q of element e sits at
+ * xi[q]).  The probe section: linear between the nodes. */
 static void theta_sections(const lce_split *s, const double *om, const double *al, double dt,
                            double *th)
 {
     const double *tn = s->rod->theta;
     double *t = s->th_nodes;
     for (int i = 0; i <= s->n_s; i++) t[i] = om ? tn[i] + dt * (om[i] + 0.5 * dt * al[i]) : tn[i];
-    for (int e = 0; e < s->n_s; e++)
-        for (int q = 0; q < s->nq; q++)
-            th[s->nq * e + q] = (1.0 - s->xi[q]) * t[e] + s->xi[q] * t[e + 1];
+    if (om)
+        for (int e = 0; e < s->n_s; e++)
+            for (int q = 0; q < s->nq; q++)
+                th[s->nq * e + q] = (1.0 - s->xi[q]) * t[e] + s->xi[q] * t[e + 1];
+    else
+        memcpy(th, s->rod->theta_q, (size_t)s->n_cs * sizeof *th);
     int e = s->probe_e;
     th[s->n_cs] = (1.0 - s->probe_xi) * t[e] + s->probe_xi * t[e + 1];
-}
-
-/* Element averages of the strain moments for the rod (eqs. 10-11): the mean over the
- * element's cross-sections (midpoint rule for nq = 1, 2-point Gauss for nq = 2). */
-static void element_moments(lce_split *s)
-{
-    for (int e = 0; e < s->n_s; e++) {
-        double a = 0.0, b = 0.0;
-        for (int q = 0; q < s->nq; q++) {
-            a += s->eps_cs[s->nq * e + q];
-            b += s->kap_cs[s->nq * e + q];
-        }
-        s->eps_e[e] = a / s->nq;
-        s->kap_e[e] = b / s->nq;
-    }
 }
 
 lce_split *lce_split_alloc(const lce_params *p)
@@ -91,7 +80,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->n_cs = s->nq * n;
     s->n_all = s->n_cs + 1;
     s->use_heat = p->effects != LCE_FX_CHEMICAL;
-    s->ny = 2 * n;
+    s->ny = 2 * s->n_cs;
     size_t na = (size_t)s->n_all;
     s->S = calloc((size_t)n + 1, sizeof(double));
     s->S_cs = calloc(na, sizeof(double));
@@ -105,13 +94,11 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->face1 = calloc(na, 1);
     s->eps_cs = calloc(na, sizeof(double));
     s->kap_cs = calloc(na, sizeof(double));
-    s->eps_e = calloc((size_t)n, sizeof(double));
-    s->kap_e = calloc((size_t)n, sizeof(double));
     s->xi = calloc(2, sizeof(double));
     s->th_nodes = calloc((size_t)n + 1, sizeof(double));
     s->lam_it = calloc((size_t)n, sizeof(double));
-    s->kin_prev = calloc((size_t)n, sizeof(double));
-    s->ein_prev = calloc((size_t)n, sizeof(double));
+    s->kin_prev = calloc((size_t)s->n_cs, sizeof(double));
+    s->ein_prev = calloc((size_t)s->n_cs, sizeof(double));
     s->theta_prev = calloc(na, sizeof(double));
     s->kap_it = calloc((size_t)n, sizeof(double));
     s->y_new = calloc((size_t)s->ny, sizeof(double));
@@ -119,7 +106,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
     if (!s->S || !s->S_cs || !s->lit || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
         !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
-        !s->y_hist || !s->a_old || !s->eps_e || !s->kap_e || !s->xi || !s->th_nodes ||
+        !s->y_hist || !s->a_old || !s->xi || !s->th_nodes ||
         !s->kin_prev || !s->ein_prev || !s->theta_prev || !s->th_new)
         goto fail;
     if (lce_mesh_build(p, s->S) != LCE_OK) goto fail;
@@ -180,7 +167,7 @@ static int fail_at(lce_split *s, const char *stage, double dt, double res, int r
 int lce_split_step(lce_split *s, double dt, int restart)
 {
     const lce_params *p = s->p;
-    const int n = s->n_s, na = s->n_all, nz = s->n_z;
+    const int n = s->n_s, na = s->n_all, nz = s->n_z, ncs = s->n_cs;
     const double jbar = lce_light_jbar(p, s->t + 0.5 * dt);
     double t0;
     lce_light_surface(p, jbar, na, s->lit, s->theta0, s->Js0, s->face0);
@@ -211,26 +198,25 @@ int lce_split_step(lce_split *s, double dt, int restart)
         lce_photo_strain(p, na, nz, s->ph->nc, T, s->eps_cs, s->kap_cs);
         if (!all_finite(s->eps_cs, na) || !all_finite(s->kap_cs, na))
             return fail_at(s, "strain moments", dt, NAN, LCE_ENAN);
-        element_moments(s);
         /* Converged before the rod: the strain moments the rod was given last time are
          * reproduced (to split_tol, relative to the curvature scale), so the rod's answer
          * to them stands. */
         if (it > 1) {
             double din = 0.0;
-            for (int e = 0; e < n; e++) {
-                din = fmax(din, fabs(s->kap_e[e] - s->kin_prev[e]) / kscale_in);
-                din = fmax(din, fabs(s->eps_e[e] - s->ein_prev[e]));
+            for (int i = 0; i < ncs; i++) {
+                din = fmax(din, fabs(s->kap_cs[i] - s->kin_prev[i]) / kscale_in);
+                din = fmax(din, fabs(s->eps_cs[i] - s->ein_prev[i]));
             }
             if (din <= p->split_tol) {
                 converged = 1;
                 break;
             }
         }
-        memcpy(s->kin_prev, s->kap_e, (size_t)n * sizeof(double));
-        memcpy(s->ein_prev, s->eps_e, (size_t)n * sizeof(double));
+        memcpy(s->kin_prev, s->kap_cs, (size_t)ncs * sizeof(double));
+        memcpy(s->ein_prev, s->eps_cs, (size_t)ncs * sizeof(double));
         t0 = now();
         s->st.rod_calls++;
-        rc = lce_rod_step(s->rod, dt, s->eps_e, s->kap_e);
+        rc = lce_rod_step(s->rod, dt, s->eps_cs, s->kap_cs);   /* sections 0..ncs-1 */
         s->st.t_rod += now() - t0;
         s->st.newton_iters += s->rod->newton_iters;
         if (rc != LCE_OK) return fail_at(s, "rod", dt, s->rod->residual, rc);
@@ -293,12 +279,13 @@ void lce_split_accept(lce_split *s, double dt)
     if (dt > s->st.dt_max_used) s->st.dt_max_used = dt;
 }
 
-/* Error estimator vector: element strain moments as strains (kappa_s h/2). */
+/* Error estimator vector: the rod's inputs, strain moments at the cross-sections, as
+ * strains (kappa_s h/2). */
 static void est_vector(const lce_split *s, double *y)
 {
-    for (int e = 0; e < s->n_s; e++) {
-        y[2 * e] = s->eps_e[e];
-        y[2 * e + 1] = s->kap_e[e] * 0.5 * s->p->h;
+    for (int i = 0; i < s->n_cs; i++) {
+        y[2 * i] = s->eps_cs[i];
+        y[2 * i + 1] = s->kap_cs[i] * 0.5 * s->p->h;
     }
 }
 

@@ -142,6 +142,91 @@ START_TEST(test_exact_vs_newton)
 }
 END_TEST
 
+/* ---- closed form of 4th order (quad_s = 2) ------------------------------------------- */
+
+/* manufactured spontaneous strains along S (s = S/L): smooth, non-polynomial */
+static double mk_kap(double s, double L) { return (1.2 + 0.8 * sin(2 * PI * s)) / L; }
+static double mk_eps(double s) { return -0.01 * (1.0 + s) * (1.0 + s); }
+static double mk_theta(double s) { return 1.2 * s + 0.8 * (1.0 - cos(2 * PI * s)) / (2 * PI); }
+
+START_TEST(test_exact_cf4_order)
+{
+    /* With f = 0: theta' = kappa_s, r' = (1 + eps_bar) t(theta) (eqs. 6-7).  Inputs at the
+     * two Gauss sections of each element; the exact tip is integrated here by 5-point
+     * Gauss on 4000 intervals (error < 1e-15).  Tip and nodal angle must converge at
+     * order >= 3.7 on uniform and graded meshes, the section angle (what the light sees,
+     * O(dS^3) pointwise) at >= 2.7; a uniform kappa_s gives the arc to the error of the
+     * 3-point Gauss rule (no longer to round-off, unlike quad_s = 1). */
+    static const double X5[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                 0.5384693101056831, 0.9061798459386640};
+    static const double W5[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                 0.4786286704993665, 0.2369268850561891};
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 0);
+    p.quad_s = 2;
+    const double L = p.L;
+    double ex = 0.0, ey = 0.0;
+    for (int k = 0; k < 4000; k++)
+        for (int g = 0; g < 5; g++) {
+            double s = (k + 0.5 + 0.5 * X5[g]) / 4000.0, w = 0.5 * W5[g] / 4000.0 * L;
+            ex += w * (1.0 + mk_eps(s)) * cos(mk_theta(s));
+            ey += w * (1.0 + mk_eps(s)) * sin(mk_theta(s));
+        }
+    const double xg[2] = {0.5 - 0.5 / sqrt(3.0), 0.5 + 0.5 / sqrt(3.0)};
+    for (int g = 0; g < 2; g++) {
+        double et[4], eth[4], eq[4];
+        for (int m = 0; m < 4; m++) {
+            const int n = 4 << m;
+            double S[65], eb[128], ks[128];
+            make_mesh(S, n, L, g ? GRADE : 1.0);
+            for (int e = 0; e < n; e++)
+                for (int q = 0; q < 2; q++) {
+                    double sq = (S[e] + xg[q] * (S[e + 1] - S[e])) / L;
+                    ks[2 * e + q] = mk_kap(sq, L);
+                    eb[2 * e + q] = mk_eps(sq);
+                }
+            lce_rod *r = lce_rod_alloc(&p, S, n);
+            ck_assert_ptr_nonnull(r);
+            ck_assert_str_eq(r->method, "quasi-static-exact-f0-order4");
+            ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+            et[m] = hypot(r->x[n] - ex, r->y[n] - ey) / L;
+            eth[m] = 0.0;
+            eq[m] = 0.0;
+            for (int i = 0; i <= n; i++) eth[m] = fmax(eth[m], fabs(r->theta[i] - mk_theta(S[i] / L)));
+            for (int e = 0; e < n; e++)
+                for (int q = 0; q < 2; q++) {
+                    double sq = (S[e] + xg[q] * (S[e + 1] - S[e])) / L;
+                    eq[m] = fmax(eq[m], fabs(r->theta_q[2 * e + q] - mk_theta(sq)));
+                }
+            lce_rod_free(r);
+        }
+        printf("closed form order 4 (%s): tip/L %.2e %.2e %.2e %.2e, theta %.2e .. %.2e, "
+               "section theta %.2e .. %.2e\n", g ? "graded" : "uniform", et[0], et[1], et[2], et[3],
+               eth[0], eth[3], eq[0], eq[3]);
+        ck_assert_double_ge(log2(et[2] / et[3]), 3.7);
+        ck_assert_double_ge(log2(eth[2] / eth[3]), 3.7);
+        ck_assert_double_ge(log2(eq[2] / eq[3]), 2.7);
+        fflush(stdout);
+    }
+    /* uniform curvature: the circular arc scaled by 1 + eps_bar */
+    double S[41], eb[80], ks[80];
+    make_mesh(S, 40, L, GRADE);
+    const double k0 = 2 * PI - 0.3, e0 = -0.02;
+    fill(ks, 80, k0 / L);
+    fill(eb, 80, e0);
+    lce_rod *r = lce_rod_alloc(&p, S, 40);
+    ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+    double d = hypot(r->x[40] - (1 + e0) * L * sin(k0) / k0, r->y[40] - (1 + e0) * L * (1 - cos(k0)) / k0);
+    /* 3-point Gauss on cos/sin of a linear angle: error per element dS (dS kappa)^6/2016000 */
+    double bound = 0.0;
+    for (int e = 0; e < 40; e++) bound += (S[e + 1] - S[e]) / L * pow((S[e + 1] - S[e]) / L * k0, 6) / 2016000.0;
+    printf("closed form order 4, arc k0 L = %.3f: tip error %.2e L (3-point Gauss bound %.2e)\n", k0, d / L, bound);
+    ck_assert_double_le(d / L, bound);
+    ck_assert_double_le(fabs(r->E_el), 1e-24 * p.E * lce_inertia(&p) / L);   /* f = 0: round-off */
+    lce_rod_free(r);
+}
+END_TEST
+
 /* ---- elastic energy of the initial arc -------------------------------------------------- */
 
 START_TEST(test_initial_energy)
@@ -671,6 +756,7 @@ static Suite *rod_suite(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_arc_exact);
     tcase_add_test(tc, test_exact_vs_newton);
+    tcase_add_test(tc, test_exact_cf4_order);
     tcase_add_test(tc, test_initial_energy);
     tcase_add_test(tc, test_cc_stress);
     tcase_add_test(tc, test_jacobian_fd);
