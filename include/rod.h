@@ -84,6 +84,11 @@ void lce_rod_accept(lce_rod *r);
 /* Undo a failed step: the computed state is reset to the accepted one. */
 void lce_rod_reject(lce_rod *r);
 
+/* Shape inside element e (0 <= e < n_s) at local coordinate xi in [0, 1] (S = S_e + xi
+ * dS_e) from the element's own interpolation (rod.c): position [m] and angle [rad].
+ * For output between the nodes of coarse meshes. */
+void lce_rod_shape_at(const lce_rod *r, int e, double xi, double *x, double *y, double *th);
+
 /* --- Access to the discrete equations (tests, diagnostics) ---------------------------
  * The unknown vector u (scaled: lengths by L, forces by EI/L^2) holds per node i
  * x_i, y_i, theta_i at 5i..5i+2 and per element e fx_e, fy_e at 5e+3, 5e+4. */

@@ -1190,6 +1190,45 @@ void lce_rod_reject(lce_rod *r)
     publish(r, P, P->eb_acc, P->ks_acc);
 }
 
+/* Shape inside element e at local coordinate xi in [0, 1], from the element's own
+ * interpolation: theta linear and r' = lambda_e t(theta) (chord of the partial element),
+ * or, for the 4th-order closed form, theta quadratic and r' = (1 + eps) t(theta) with the
+ * 3-point Gauss rule on [0, xi] (xi = 1 reproduces node e + 1 exactly in both cases). */
+void lce_rod_shape_at(const lce_rod *r, int e, double xi, double *x, double *y, double *th)
+{
+    const rod_priv *P = r->priv;
+    const double ta = r->theta[e], ds = r->S[e + 1] - r->S[e];
+    if (P->hi) {
+        static const double G3X[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+        static const double G3W[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+        const double r3 = sqrt(3.0), k1 = P->ksq[2 * e], k2 = P->ksq[2 * e + 1];
+        const double kb = 0.5 * (k1 + k2), dk = r3 * (k2 - k1);
+        const double eb = 0.5 * (P->ebq[2 * e] + P->ebq[2 * e + 1]), de = r3 * (P->ebq[2 * e + 1] - P->ebq[2 * e]);
+        double dx = 0.0, dy = 0.0;
+        for (int g = 0; g < 3; g++) {
+            const double z = xi * G3X[g], t = ta + ds * (kb * z + 0.5 * dk * (z * z - z));
+            const double w = xi * G3W[g] * ds * (1.0 + eb + de * (z - 0.5));
+            dx += w * cos(t);
+            dy += w * sin(t);
+        }
+        *x = r->x[e] + dx;
+        *y = r->y[e] + dy;
+        *th = ta + ds * (kb * xi + 0.5 * dk * (xi * xi - xi));
+        return;
+    }
+    const double d = 0.5 * xi * (r->theta[e + 1] - ta), sc = d * d < 1e-2 ? sinc_small(d) : sin(d) / d;
+    const double l = r->stretch[e] * ds * xi * sc;
+    if (xi >= 1.0) {   /* the node itself (the constraint holds to the solver tolerance) */
+        *x = r->x[e + 1];
+        *y = r->y[e + 1];
+        *th = r->theta[e + 1];
+        return;
+    }
+    *x = r->x[e] + l * cos(ta + d);
+    *y = r->y[e] + l * sin(ta + d);
+    *th = ta + 2.0 * d;
+}
+
 int lce_rod_n_unknowns(const lce_rod *r) { return ((const rod_priv *)r->priv)->N; }
 
 void lce_rod_get_unknowns(const lce_rod *r, double *u)

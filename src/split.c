@@ -343,6 +343,7 @@ static const char *const HIST_COLS[] = {
     "tip_theta", "nc_probe", "T_probe", "deps_probe", "kappa_s_probe", "dt", "split_iters"};
 #define NHIST ((int)(sizeof HIST_COLS / sizeof HIST_COLS[0]))
 static const char *const SHAPE_COLS[] = {"t", "S", "x", "y", "theta"};
+#define SHAPE_MIN 40   /* points a shape row block has at least (nodes + in between) */
 static const char *const PROF_COLS[] = {"t", "z", "nc", "T"};
 
 static void history_row(const lce_split *s, lce_table *tb, double dt)
@@ -383,10 +384,21 @@ static void history_row(const lce_split *s, lce_table *tb, double dt)
 static void shape_rows(const lce_split *s, lce_table *sh, lce_table *pr)
 {
     const lce_rod *r = s->rod;
-    for (int i = 0; i <= s->n_s; i++) {
-        double v[5] = {s->t, s->S[i], r->x[i], r->y[i], r->theta[i]};
-        lce_table_row(sh, v);
-    }
+    /* every node, and on coarse meshes points in between (>= SHAPE_MIN rows a shape) */
+    const int sub = (SHAPE_MIN + s->n_s - 1) / s->n_s;
+    for (int e = 0; e < s->n_s; e++)
+        for (int k = 0; k < sub; k++) {
+            double xi = (double)k / sub, v[5] = {s->t, s->S[e] + xi * (s->S[e + 1] - s->S[e])};
+            if (k == 0) {
+                v[2] = r->x[e];
+                v[3] = r->y[e];
+                v[4] = r->theta[e];
+            } else
+                lce_rod_shape_at(r, e, xi, &v[2], &v[3], &v[4]);
+            lce_table_row(sh, v);
+        }
+    double tip[5] = {s->t, s->S[s->n_s], r->x[s->n_s], r->y[s->n_s], r->theta[s->n_s]};
+    lce_table_row(sh, tip);
     const int nz = s->n_z;
     const double *ncp = s->ph->nc0 + (size_t)s->n_cs * nz;
     const double *Tp = s->ht ? s->ht->T0 + (size_t)s->n_cs * nz : NULL;

@@ -77,6 +77,15 @@ START_TEST(test_arc_exact)
                               ebv[b], g, err);
                 ck_assert_double_le(fabs(r->theta[NS] - kl[c]), 1e-9);
                 ck_assert_double_le(fabs(r->stretch[NS / 2] - lam), 1e-12);
+                /* between the nodes (shape output): on the same arc */
+                for (int e = 0; e < NS; e += 7)
+                    for (int q = 0; q <= 4; q++) {
+                        double x, y, th, sS = S[e] + 0.25 * q * (S[e + 1] - S[e]);
+                        lce_rod_shape_at(r, e, 0.25 * q, &x, &y, &th);
+                        double ex = lam * sin(k0 * sS) / k0, ey = lam * (1 - cos(k0 * sS)) / k0;
+                        ck_assert_double_le(hypot(x - ex, y - ey) / p.L, 1e-9);
+                        ck_assert_double_le(fabs(th - k0 * sS), 1e-9);
+                    }
                 ck_assert_double_le(r->E_el, 1e-12 * p.E * lce_inertia(&p) / p.L);
                 lce_rod_accept(r);
                 lce_rod_free(r);
@@ -174,7 +183,7 @@ START_TEST(test_exact_cf4_order)
         }
     const double xg[2] = {0.5 - 0.5 / sqrt(3.0), 0.5 + 0.5 / sqrt(3.0)};
     for (int g = 0; g < 2; g++) {
-        double et[4], eth[4], eq[4];
+        double et[4], eth[4], eq[4], ei[4];
         for (int m = 0; m < 4; m++) {
             const int n = 4 << m;
             double S[65], eb[128], ks[128];
@@ -190,6 +199,24 @@ START_TEST(test_exact_cf4_order)
             ck_assert_str_eq(r->method, "quasi-static-exact-f0-order4");
             ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
             et[m] = hypot(r->x[n] - ex, r->y[n] - ey) / L;
+            /* between the nodes (shape output), at S_e + 0.3 dS_e of element n/2: the
+             * exact position by the same 5-point Gauss rule on [0, S] */
+            {
+                const int e = n / 2;
+                const double sS = (S[e] + 0.3 * (S[e + 1] - S[e])) / L;
+                double px = 0.0, py = 0.0, x, y, th;
+                for (int k = 0; k < 2000; k++)
+                    for (int j = 0; j < 5; j++) {
+                        double sj = sS * (k + 0.5 + 0.5 * X5[j]) / 2000.0, w = 0.5 * W5[j] * sS / 2000.0 * L;
+                        px += w * (1.0 + mk_eps(sj)) * cos(mk_theta(sj));
+                        py += w * (1.0 + mk_eps(sj)) * sin(mk_theta(sj));
+                    }
+                lce_rod_shape_at(r, e, 0.3, &x, &y, &th);
+                ei[m] = hypot(x - px, y - py) / L;
+                lce_rod_shape_at(r, e, 1.0, &x, &y, &th);   /* xi = 1: the next node */
+                ck_assert_double_le(hypot(x - r->x[e + 1], y - r->y[e + 1]) / L, 1e-15);
+                ck_assert_double_le(fabs(th - r->theta[e + 1]), 1e-15);
+            }
             eth[m] = 0.0;
             eq[m] = 0.0;
             for (int i = 0; i <= n; i++) eth[m] = fmax(eth[m], fabs(r->theta[i] - mk_theta(S[i] / L)));
@@ -205,8 +232,11 @@ START_TEST(test_exact_cf4_order)
                eth[0], eth[3], eq[0], eq[3]);
         ck_assert_double_ge(log2(et[2] / et[3]), 3.7);
         ck_assert_double_ge(log2(eth[2] / eth[3]), 3.7);
-        ck_assert_double_ge(log2(eq[2] / eq[3]), 2.7);
+        printf("closed form order 4 (%s): shape between nodes %.2e %.2e %.2e %.2e\n",
+               g ? "graded" : "uniform", ei[0], ei[1], ei[2], ei[3]);
         fflush(stdout);
+        ck_assert_double_ge(log2(eq[2] / eq[3]), 2.7);
+        ck_assert_double_ge(log2(ei[2] / ei[3]), 3.7);
     }
     /* uniform curvature: the circular arc scaled by 1 + eps_bar */
     double S[41], eb[80], ks[80];
