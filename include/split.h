@@ -38,7 +38,6 @@ typedef struct {
     int n_cs;                 /* nq * n_s cross-sections feeding the rod */
     int n_all;                /* n_cs + 1 probe section (index n_cs) */
     double *xi;               /* local coordinates of the cross-sections in an element */
-    double *th_nodes;         /* scratch: nodal angles [n_s+1] */
     int use_heat;             /* heat stage runs (effects != chemical) */
     double *S;                /* nodes [n_s+1] */
     double *S_cs;             /* cross-section positions [n_all] */

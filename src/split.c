@@ -44,29 +44,19 @@ void lce_split_free(lce_split *s)
     free(s->theta0); free(s->theta1); free(s->th_new); free(s->Js0); free(s->Js1);
     free(s->face0); free(s->face1);
     free(s->eps_cs); free(s->kap_cs);
-    free(s->lam_it); free(s->kap_it); free(s->kin_prev); free(s->ein_prev); free(s->theta_prev); free(s->xi); free(s->th_nodes);
+    free(s->lam_it); free(s->kap_it); free(s->kin_prev); free(s->ein_prev); free(s->theta_prev); free(s->xi);
     free(s->y_new); free(s->y_hist); free(s->a_old);
     free(s);
 }
 
-/* theta at the cross-sections: the rod's (rod.h), or with om != NULL the Taylor
- * prediction dt ahead of its nodal angles, theta + dt omega + dt^2/2 alpha (the first
- * guess of a dynamic step), interpolated linearly (cross-section q of element e sits at
- * xi[q]).  The probe section: linear between the nodes. */
-static void theta_sections(const lce_split *s, const double *om, const double *al, double dt,
-                           double *th)
+/* theta at the cross-sections: the rod's (rod.h); the probe section linear between the
+ * nodes of its element. */
+static void theta_sections(const lce_split *s, double *th)
 {
     const double *tn = s->rod->theta;
-    double *t = s->th_nodes;
-    for (int i = 0; i <= s->n_s; i++) t[i] = om ? tn[i] + dt * (om[i] + 0.5 * dt * al[i]) : tn[i];
-    if (om)
-        for (int e = 0; e < s->n_s; e++)
-            for (int q = 0; q < s->nq; q++)
-                th[s->nq * e + q] = (1.0 - s->xi[q]) * t[e] + s->xi[q] * t[e + 1];
-    else
-        memcpy(th, s->rod->theta_q, (size_t)s->n_cs * sizeof *th);
-    int e = s->probe_e;
-    th[s->n_cs] = (1.0 - s->probe_xi) * t[e] + s->probe_xi * t[e + 1];
+    memcpy(th, s->rod->theta_q, (size_t)s->n_cs * sizeof *th);
+    const int e = s->probe_e;
+    th[s->n_cs] = (1.0 - s->probe_xi) * tn[e] + s->probe_xi * tn[e + 1];
 }
 
 lce_split *lce_split_alloc(const lce_params *p)
@@ -95,7 +85,6 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->eps_cs = calloc(na, sizeof(double));
     s->kap_cs = calloc(na, sizeof(double));
     s->xi = calloc(2, sizeof(double));
-    s->th_nodes = calloc((size_t)n + 1, sizeof(double));
     s->lam_it = calloc((size_t)n, sizeof(double));
     s->kin_prev = calloc((size_t)s->n_cs, sizeof(double));
     s->ein_prev = calloc((size_t)s->n_cs, sizeof(double));
@@ -106,7 +95,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
     if (!s->S || !s->S_cs || !s->lit || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
         !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
-        !s->y_hist || !s->a_old || !s->xi || !s->th_nodes ||
+        !s->y_hist || !s->a_old || !s->xi ||
         !s->kin_prev || !s->ein_prev || !s->theta_prev || !s->th_new)
         goto fail;
     if (lce_mesh_build(p, s->S) != LCE_OK) goto fail;
@@ -136,7 +125,7 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->rod = lce_rod_alloc(p, s->S, n);
     if (!s->ph || !s->rod) goto fail;
     if (s->use_heat && !(s->ht = lce_heat_alloc(p, s->n_all))) goto fail;
-    theta_sections(s, NULL, NULL, 0.0, s->theta0);
+    theta_sections(s, s->theta0);
     for (int e = 0; e < n; e++) {
         s->lam_it[e] = s->rod->stretch[e];
         s->kap_it[e] = s->rod->kappa[e];
@@ -171,10 +160,12 @@ int lce_split_step(lce_split *s, double dt, int restart)
     const double jbar = lce_light_jbar(p, s->t + 0.5 * dt);
     double t0;
     lce_light_surface(p, jbar, na, s->lit, s->theta0, s->Js0, s->face0);
-    /* first guess of theta(t+dt): the rod's angular velocity and acceleration, or the
-     * trend of the last step (not across a light switch) */
-    theta_sections(s, p->inertia ? s->rod->omega : NULL, s->rod->alpha, dt, s->theta1);
-    if (!p->inertia && !restart && s->have_prev)
+    /* first guess of theta(t+dt): the trend of the last step (not across a light
+     * switch).  In dynamics this beats theta + dt omega + dt^2 alpha/2 six-fold (oscill:
+     * 5e-3 against 3e-2 rad at the sections): the average-acceleration rule leaves a
+     * period-2 ringing in omega and alpha that the angles themselves do not carry. */
+    theta_sections(s, s->theta1);
+    if (!restart && s->have_prev)
         for (int i = 0; i < na; i++)
             s->theta1[i] += (s->theta0[i] - s->theta_prev[i]) * dt / s->dt_prev;
     double kscale = 1.0 / p->L;
@@ -232,7 +223,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
         }
         double thmax = 1.0;
         double *th_new = s->th_new;
-        theta_sections(s, NULL, NULL, 0.0, th_new);
+        theta_sections(s, th_new);
         for (int i = 0; i < na; i++) {
             if (fabs(th_new[i] - s->theta1[i]) > dth) dth = fabs(th_new[i] - s->theta1[i]);
             if (fabs(th_new[i]) > thmax) thmax = fabs(th_new[i]);
@@ -271,7 +262,7 @@ void lce_split_accept(lce_split *s, double dt)
     lce_rod_accept(s->rod);
     memcpy(s->theta_prev, s->theta0, (size_t)s->n_all * sizeof(double));
     s->have_prev = 1;
-    theta_sections(s, NULL, NULL, 0.0, s->theta0);
+    theta_sections(s, s->theta0);
     s->t += dt;
     s->dt_prev = dt;
     s->st.steps++;
