@@ -72,9 +72,8 @@
  * Methods (a table, chosen once at alloc, rod.h): quasi-static clamped-free without
  * gravity is solved in closed form (f = 0, see Exactness above; no Newton, no LU);
  * otherwise Newton.  Newton: start from the last iterate (first call of a step: the
- * accepted state, or q_n + dt v_n when dynamic, replaced by the quadratic
- * extrapolation of the last three accepted iterates when that has the smaller
- * residual), backtracking line search on the scaled residual norm, stop when the
+ * accepted state, or q_n + dt v_n when dynamic, replaced by the extrapolation of the
+ * last accepted iterates when that has the smaller residual, see predict()), backtracking line search on the scaled residual norm, stop when the
  * scaled update is <= 1e-10 (quadratic convergence then leaves ~1e-20) or the residual
  * is at round-off.  Modified Newton: the band LU is kept across iterations, split
  * calls and steps (same mode and dt) while the full step it gives contracts by
@@ -910,22 +909,29 @@ static void finish_dynamic(rod_priv *P, double dt, const double *eb)
     }
 }
 
-/* Better start for Newton when inputs and motion are smooth in time: quadratic
- * extrapolation of the last three accepted iterates to t + dt (their errors are
- * O(dt^3) against O(dt^2) for q_n + dt v_n or q_n).  Used only if its residual is
- * smaller than that of the plain start (input jumps, light switching, ringing of the
- * stiff modes then fall back); the residual is kept for Newton's first test.  Changes
- * the iteration count only, not the converged state. */
+/* Better start for Newton when inputs and motion are smooth in time: extrapolation of
+ * the last accepted iterates to t + dt -- quadratic (three iterates, error O(dt^3)
+ * against O(dt^2) for q_n) when quasi-static; linear when dynamic, where the iterates
+ * carry the step-to-step jitter of the unresolved modes and the quadratic weights
+ * (3, -3, 1) amplify it more than the linear ones (2, -1): measured on oscill, 6% fewer
+ * Newton iterations and factorizations than quadratic (q_n + dt v_n is worse still:
+ * v rings with period 2).  Used only if its residual is smaller than that of the plain
+ * start (input jumps, light switching then fall back); the residual is kept for
+ * Newton's first test.  Changes the iteration count only, not the converged state. */
 static void predict(rod_priv *P, int dyn, double dts, const double *eb, const double *ks)
 {
     const double h1 = P->hh1, h2 = P->hh2, t = dts;
-    if (!(h1 > 0 && h2 > 0 && t > 0)) return;
-    const double l0 = (t + h1) * (t + h1 + h2) / (h1 * (h1 + h2));
-    const double l1 = -t * (t + h1 + h2) / (h1 * h2), l2 = t * (t + h1) / ((h1 + h2) * h2);
+    if (!(h1 > 0 && t > 0) || (!dyn && !(h2 > 0))) return;
+    double l0 = 1.0 + t / h1, l1 = -t / h1, l2 = 0.0;
+    if (!dyn) {
+        l0 = (t + h1) * (t + h1 + h2) / (h1 * (h1 + h2));
+        l1 = -t * (t + h1 + h2) / (h1 * h2);
+        l2 = t * (t + h1) / ((h1 + h2) * h2);
+    }
     double r0, r1;
     if (evaluate(P, P->u, dyn, dts, eb, ks, P->R, NULL, &r0) != LCE_OK) return;
     for (int i = 0; i < P->N; i++)
-        P->ut[i] = l0 * P->u_acc[i] + l1 * P->uh1[i] + l2 * P->uh2[i];
+        P->ut[i] = l0 * P->u_acc[i] + l1 * P->uh1[i] + (l2 != 0.0 ? l2 * P->uh2[i] : 0.0);
     if (evaluate(P, P->ut, dyn, dts, eb, ks, P->du, NULL, &r1) == LCE_OK && r1 < r0) {
         double *x = P->u;
         P->u = P->ut;
