@@ -643,8 +643,10 @@ static int newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
                   const double *ks, int *iters)
 {
     double rn, rt, dn_prev = -1.0;
-    /* the quasi-static Jacobian does not depend on dt; the dynamic one does */
-    if (P->lu_ok && (P->lu_dyn != dyn || (dyn && P->lu_dt != dt))) P->lu_ok = 0;
+    /* the quasi-static Jacobian does not depend on dt; the dynamic one does, but steps
+     * that land on output times differ from dt by a few ulps, which changes it by
+     * ~1e-15 relative: such factors stay (they only precondition; R is exact) */
+    if (P->lu_ok && (P->lu_dyn != dyn || (dyn && fabs(P->lu_dt - dt) > 1e-9 * dt))) P->lu_ok = 0;
     int want_j = r->true_newton || !P->lu_ok, rc = LCE_OK;
     if (P->r_at_u && !want_j)
         rn = P->rn_u;
