@@ -968,10 +968,30 @@ typedef struct rod_method {
  * sections is theta(xi+-) = theta_a + dS [kbar xi+- - sqrt(3) (k2 - k1)/12].  A uniform
  * kappa_s is no longer integrated exactly (3-point Gauss on the arc: relative error
  * ~ (dS kappa)^6/2e6, 6e-12 at dS kappa = 0.15). */
-static int solve_exact_cf4(lce_rod *r, rod_priv *P)
+/* One element of the order-4 closed form from angle ta over [0, xi] (length ds, section
+ * values k1, k2 of kappa_s and e1, e2 of eps_bar, in units with k ds an angle): the
+ * position increment (dx, dy) by 3-point Gauss on [0, xi] and theta(xi). */
+static void cf4_partial(double ds, double k1, double k2, double e1, double e2, double ta,
+                        double xi, double *dx, double *dy, double *th)
 {
     static const double G3X[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
     static const double G3W[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+    const double r3 = sqrt(3.0), kb = 0.5 * (k1 + k2), dk = r3 * (k2 - k1);
+    const double eb = 0.5 * (e1 + e2), de = r3 * (e2 - e1);
+    double x = 0.0, y = 0.0;
+    for (int g = 0; g < 3; g++) {
+        const double z = xi * G3X[g], t = ta + ds * (kb * z + 0.5 * dk * (z * z - z));
+        const double w = xi * G3W[g] * ds * (1.0 + eb + de * (z - 0.5));
+        x += w * cos(t);
+        y += w * sin(t);
+    }
+    *dx = x;
+    *dy = y;
+    *th = ta + ds * (kb * xi + 0.5 * dk * (xi * xi - xi));
+}
+
+static int solve_exact_cf4(lce_rod *r, rod_priv *P)
+{
     const double r3 = sqrt(3.0), L = P->L;
     double *u = P->u;
     u[0] = u[1] = u[2] = 0.0;
@@ -979,21 +999,14 @@ static int solve_exact_cf4(lce_rod *r, rod_priv *P)
     for (int e = 0; e < P->n; e++) {
         const int a = 5 * e;
         const double ds = P->ds[e], k1 = P->ksq[2 * e] * L, k2 = P->ksq[2 * e + 1] * L;
-        const double e1 = P->ebq[2 * e], e2 = P->ebq[2 * e + 1];
-        const double kb = 0.5 * (k1 + k2), dk = r3 * (k2 - k1), eb = 0.5 * (e1 + e2), de = r3 * (e2 - e1);
-        double dx = 0.0, dy = 0.0;
-        for (int g = 0; g < 3; g++) {
-            const double x = G3X[g], th = u[a + 2] + ds * (kb * x + 0.5 * dk * (x * x - x));
-            const double w = G3W[g] * ds * (1.0 + eb + de * (x - 0.5));
-            dx += w * cos(th);
-            dy += w * sin(th);
-        }
+        double dx, dy, thb;
+        cf4_partial(ds, k1, k2, P->ebq[2 * e], P->ebq[2 * e + 1], u[a + 2], 1.0, &dx, &dy, &thb);
         u[a + 3] = u[a + 4] = 0.0;
         u[a + 5] = u[a] + dx;
         u[a + 6] = u[a + 1] + dy;
-        u[a + 7] = u[a + 2] + ds * kb;
+        u[a + 7] = thb;                                 /* 2-point Gauss of kappa_s */
         for (int q = 0; q < 2; q++)
-            P->thq[2 * e + q] = u[a + 2] + ds * (kb * P->xi[q] - dk / 12.0);
+            P->thq[2 * e + q] = u[a + 2] + ds * (0.5 * (k1 + k2) * P->xi[q] - r3 * (k2 - k1) / 12.0);
         finite &= isfinite(u[a + 5]) && isfinite(u[a + 6]) && isfinite(u[a + 7]);
     }
     r->n_hist = 1;
@@ -1207,21 +1220,11 @@ void lce_rod_shape_at(const lce_rod *r, int e, double xi, double *x, double *y, 
     const rod_priv *P = r->priv;
     const double ta = r->theta[e], ds = r->S[e + 1] - r->S[e];
     if (P->hi) {
-        static const double G3X[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
-        static const double G3W[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
-        const double r3 = sqrt(3.0), k1 = P->ksq[2 * e], k2 = P->ksq[2 * e + 1];
-        const double kb = 0.5 * (k1 + k2), dk = r3 * (k2 - k1);
-        const double eb = 0.5 * (P->ebq[2 * e] + P->ebq[2 * e + 1]), de = r3 * (P->ebq[2 * e + 1] - P->ebq[2 * e]);
-        double dx = 0.0, dy = 0.0;
-        for (int g = 0; g < 3; g++) {
-            const double z = xi * G3X[g], t = ta + ds * (kb * z + 0.5 * dk * (z * z - z));
-            const double w = xi * G3W[g] * ds * (1.0 + eb + de * (z - 0.5));
-            dx += w * cos(t);
-            dy += w * sin(t);
-        }
+        double dx, dy;
+        cf4_partial(ds, P->ksq[2 * e], P->ksq[2 * e + 1], P->ebq[2 * e], P->ebq[2 * e + 1], ta, xi,
+                    &dx, &dy, th);
         *x = r->x[e] + dx;
         *y = r->y[e] + dy;
-        *th = ta + ds * (kb * xi + 0.5 * dk * (xi * xi - xi));
         return;
     }
     const double d = 0.5 * xi * (r->theta[e + 1] - ta), sc = d * d < 1e-2 ? sinc_small(d) : sin(d) / d;
