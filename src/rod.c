@@ -205,10 +205,10 @@ static void clamp_row(rod_priv *P, lce_band *J, int row, double *R, double val)
  * magnitude, rotation rows by force + moment magnitudes, constraint rows as they are. */
 static double res_norm(const rod_priv *P, const double *R, double fmax, double mmax)
 {
-    double wf = 1.0 / (1.0 + fmax), wm = 1.0 / (1.0 + fmax + mmax), s = 0.0;
-    for (int i = 0; i < P->N; i++) {
-        int d = i % 5;
-        double v = R[i] * (d < 2 ? wf : d == 2 ? wm : 1.0);
+    const double w[5] = {1.0 / (1.0 + fmax), 1.0 / (1.0 + fmax), 1.0 / (1.0 + fmax + mmax), 1.0, 1.0};
+    double s = 0.0;
+    for (int i = 0, d = 0; i < P->N; i++, d = d == 4 ? 0 : d + 1) {   /* d = i % 5 */
+        const double v = R[i] * w[d];
         s += v * v;
     }
     return sqrt(s / P->N);
@@ -324,15 +324,23 @@ static void hdiv(double d0, double d1, double *H, double *H1)
         const int K = (x0 < 0.01 && x1 < 0.01) ? 6 : 9;
         const double sa = x0 + x1, pb = x0 * x1;
         double g2 = 0.0, g1 = 1.0, q2 = 0.0, q1 = 0.0, a = HC[1], b = 0.0;
-        for (int k = 2; k <= K; k++) {   /* g = G_k, q = dG_k/dx1 */
-            const double g = sa * g1 - pb * g2, q = g1 + sa * q1 - x0 * g2 - pb * q2;
-            a += HC[k] * g;
-            b += HC[k] * q;
-            g2 = g1;
-            g1 = g;
-            q2 = q1;
-            q1 = q;
-        }
+        if (!H1)
+            for (int k = 2; k <= K; k++) {   /* g = G_k */
+                const double g = sa * g1 - pb * g2;
+                a += HC[k] * g;
+                g2 = g1;
+                g1 = g;
+            }
+        else
+            for (int k = 2; k <= K; k++) {   /* g = G_k, q = dG_k/dx1 */
+                const double g = sa * g1 - pb * g2, q = g1 + sa * q1 - x0 * g2 - pb * q2;
+                a += HC[k] * g;
+                b += HC[k] * q;
+                g2 = g1;
+                g1 = g;
+                q2 = q1;
+                q1 = q;
+            }
         *H = (d0 + d1) * a;
         if (H1) *H1 = a + 2.0 * d1 * (d0 + d1) * b;
         return;
@@ -603,9 +611,9 @@ static double du_norm(const rod_priv *P, const double *du, const double *u)
         if (fabs(u[5 * e + 3]) > fmax) fmax = fabs(u[5 * e + 3]);
         if (fabs(u[5 * e + 4]) > fmax) fmax = fabs(u[5 * e + 4]);
     }
-    for (int i = 0; i < P->N; i++) {
-        int d = i % 5;
-        double v = fabs(du[i]) / (d < 3 ? 1.0 : 1.0 + fmax);
+    const double wf = 1.0 / (1.0 + fmax);
+    for (int i = 0, d = 0; i < P->N; i++, d = d == 4 ? 0 : d + 1) {   /* d = i % 5 */
+        const double v = fabs(du[i]) * (d < 3 ? 1.0 : wf);
         if (v > r) r = v;
     }
     return r;
