@@ -516,6 +516,42 @@ END_TEST
 
 /* ---- energy ------------------------------------------------------------------------------ */
 
+START_TEST(test_lu_kept_across_ulp_dt)
+{
+    /* Steps that land on output times differ from dt by a few ulps; the Newmark Jacobian
+     * then changes by ~1e-15 relative and its LU must be kept (it was refactored at every
+     * such step).  Same release with dt fixed and with dt alternating dt (1 +- 4 eps):
+     * the factorization counts must match to within 2, the tips to 1e-9 L. */
+    double S[NS + 1], eb[NS], ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 1);
+    p.tip_angle0 = 1e-3;   /* small motion: the Jacobian hardly changes, factors stay */
+    make_mesh(S, NS, p.L, GRADE);
+    fill(eb, NS, 0.0);
+    fill(ks, NS, 0.0);
+    const double dt = 2 * PI / omega1(&p) / 100;
+    long nf[2];
+    double tip[2][2];
+    for (int v = 0; v < 2; v++) {
+        lce_rod *r = lce_rod_alloc(&p, S, NS);
+        ck_assert_ptr_nonnull(r);
+        for (int k = 0; k < 300; k++) {
+            double h = v ? dt * (1.0 + ((k % 2) ? 4.0 : -4.0) * 2.220446049250313e-16) : dt;
+            ck_assert_int_eq(lce_rod_step(r, h, eb, ks), LCE_OK);
+            lce_rod_accept(r);
+        }
+        nf[v] = r->n_factor;
+        tip[v][0] = r->x[NS];
+        tip[v][1] = r->y[NS];
+        lce_rod_free(r);
+    }
+    printf("LU across ulp-jittered dt: %ld factorizations (fixed dt %ld) in 300 steps\n", nf[1], nf[0]);
+    ck_assert_int_le(labs(nf[1] - nf[0]), 2);
+    ck_assert_int_lt(nf[0], 30);
+    ck_assert_double_le(hypot(tip[1][0] - tip[0][0], tip[1][1] - tip[0][1]) / p.L, 1e-9);
+}
+END_TEST
+
 START_TEST(test_energy_small_1000_periods)
 {
     /* Small amplitude: the discrete equations are linear to O(amplitude^2); the
@@ -787,6 +823,7 @@ static Suite *rod_suite(void)
     tcase_add_test(tc, test_arc_exact);
     tcase_add_test(tc, test_exact_vs_newton);
     tcase_add_test(tc, test_exact_cf4_order);
+    tcase_add_test(tc, test_lu_kept_across_ulp_dt);
     tcase_add_test(tc, test_initial_energy);
     tcase_add_test(tc, test_cc_stress);
     tcase_add_test(tc, test_jacobian_fd);
