@@ -41,6 +41,8 @@ typedef struct {
     double res_hist[LCE_ROD_HIST]; /* res_hist[k] at iterate k (scaled, max norm) */
     long n_factor, n_solve;     /* band LU factorizations and solves over the run */
     const char *method;         /* name of the step method chosen at alloc (see below) */
+    int order_S;                /* its order of accuracy along S: 4 (order-4 closed form)
+                                 * or 2 (linear-theta element) */
     int true_newton;            /* option: 1 = refactor at every Newton iterate (tests);
                                  * 0 (default) = reuse the LU while it contracts */
     void *priv;                 /* private: start-of-step state, band matrix, scratch */

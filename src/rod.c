@@ -1117,6 +1117,7 @@ int lce_rod_set_method(lce_rod *r, lce_rod_method m)
     r->method = P->meth->name;
     P->hi = m == LCE_ROD_EXACT_CF && P->nq == 2;
     if (P->hi) r->method = "quasi-static-exact-f0-order4";
+    r->order_S = P->hi ? 4 : 2;
     P->lu_ok = 0;
     P->j_at_u = 0;
     return LCE_OK;

@@ -533,6 +533,7 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     put(buf, len, &o, "status\t%s\n", status == LCE_OK ? "complete" : lce_strerror(status));
     put(buf, len, &o, "model_rod\t%s\n", p->inertia ? "newmark-average-acceleration" : "quasi-static");
     put(buf, len, &o, "rod_method\t%s\n", s->rod->method ? s->rod->method : "?");
+    put(buf, len, &o, "rod_order_S\t%d\n", s->rod->order_S);
     put(buf, len, &o, "model_heat\t%s\n", !s->ht ? "off (effects = chemical)" : s->ht->lumped ? "lumped" : "crank-nicolson");
     put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
     put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"

@@ -114,6 +114,7 @@ START_TEST(test_exact_vs_newton)
         lce_rod *a = lce_rod_alloc(&p, S, NS), *b = lce_rod_alloc(&p, S, NS);
         ck_assert(a && b);
         ck_assert_str_eq(a->method, "quasi-static-exact-f0");
+        ck_assert_int_eq(a->order_S, 2);
         ck_assert_int_eq(lce_rod_set_method(b, LCE_ROD_STATIC), LCE_OK);
         ck_assert_int_eq(lce_rod_set_method(b, LCE_ROD_NEWMARK), LCE_EARG);
         for (int k = 0; k < 6; k++) {
@@ -197,6 +198,7 @@ START_TEST(test_exact_cf4_order)
             lce_rod *r = lce_rod_alloc(&p, S, n);
             ck_assert_ptr_nonnull(r);
             ck_assert_str_eq(r->method, "quasi-static-exact-f0-order4");
+            ck_assert_int_eq(r->order_S, 4);
             ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
             et[m] = hypot(r->x[n] - ex, r->y[n] - ey) / L;
             /* between the nodes (shape output), at S_e + 0.3 dS_e of element n/2: the
