@@ -25,6 +25,9 @@ typedef struct {
     double *x, *y, *theta;      /* nodes [m], [rad] */
     double *theta_q;            /* [nq n_s] angle at the cross-sections [rad] (what the
                                  * light sees: eqs. 14-15) */
+    int nq;                     /* cross-sections per element (quad_s) */
+    double xi[2];               /* their local coordinates in an element: the midpoint,
+                                 * or the 2-point Gauss points 1/2 -+ 1/(2 sqrt 3) */
     double *vx, *vy, *omega;    /* nodal velocities [m/s], [rad/s] (0 when quasi-static) */
     double *ax, *ay, *alpha;    /* nodal accelerations [m/s^2], [rad/s^2] (dynamic mode) */
     double *fx, *fy;            /* internal force per element [N] (f of eq. 8) */

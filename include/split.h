@@ -37,7 +37,6 @@ typedef struct {
     int nq;                   /* cross-sections per element: 1 midpoint, 2 Gauss points */
     int n_cs;                 /* nq * n_s cross-sections feeding the rod */
     int n_all;                /* n_cs + 1 probe section (index n_cs) */
-    double *xi;               /* local coordinates of the cross-sections in an element */
     int use_heat;             /* heat stage runs (effects != chemical) */
     double *S;                /* nodes [n_s+1] */
     double *S_cs;             /* cross-section positions [n_all] */

@@ -867,6 +867,9 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
         P->xi[0] = 0.5 - 0.5 / sqrt(3.0);
         P->xi[1] = 0.5 + 0.5 / sqrt(3.0);
     }
+    r->nq = P->nq;
+    r->xi[0] = P->xi[0];
+    r->xi[1] = P->xi[1];
     sections_linear(P, P->u_acc, P->thq_acc);   /* the arc: theta linear in S */
     memcpy(P->thq, P->thq_acc, nqn * sizeof(double));
     P->need_init = P->dyn;

@@ -44,7 +44,7 @@ void lce_split_free(lce_split *s)
     free(s->theta0); free(s->theta1); free(s->th_new); free(s->Js0); free(s->Js1);
     free(s->face0); free(s->face1);
     free(s->eps_cs); free(s->kap_cs);
-    free(s->lam_it); free(s->kap_it); free(s->kin_prev); free(s->ein_prev); free(s->theta_prev); free(s->xi);
+    free(s->lam_it); free(s->kap_it); free(s->kin_prev); free(s->ein_prev); free(s->theta_prev);
     free(s->y_new); free(s->y_hist); free(s->a_old);
     free(s);
 }
@@ -84,7 +84,6 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->face1 = calloc(na, 1);
     s->eps_cs = calloc(na, sizeof(double));
     s->kap_cs = calloc(na, sizeof(double));
-    s->xi = calloc(2, sizeof(double));
     s->lam_it = calloc((size_t)n, sizeof(double));
     s->kin_prev = calloc((size_t)s->n_cs, sizeof(double));
     s->ein_prev = calloc((size_t)s->n_cs, sizeof(double));
@@ -95,15 +94,15 @@ lce_split *lce_split_alloc(const lce_params *p)
     s->a_old = calloc(2 * ((size_t)n + 1), sizeof(double));
     if (!s->S || !s->S_cs || !s->lit || !s->theta0 || !s->theta1 || !s->Js0 || !s->Js1 || !s->face0 ||
         !s->face1 || !s->eps_cs || !s->kap_cs || !s->lam_it || !s->kap_it || !s->y_new ||
-        !s->y_hist || !s->a_old || !s->xi ||
+        !s->y_hist || !s->a_old ||
         !s->kin_prev || !s->ein_prev || !s->theta_prev || !s->th_new)
         goto fail;
     if (lce_mesh_build(p, s->S) != LCE_OK) goto fail;
-    if (s->nq == 1) s->xi[0] = 0.5;
-    else { s->xi[0] = 0.5 - 0.5 / sqrt(3.0); s->xi[1] = 0.5 + 0.5 / sqrt(3.0); }
+    /* the rod says where its cross-sections sit in an element (rod->xi) */
+    if (!(s->rod = lce_rod_alloc(p, s->S, n))) goto fail;
     for (int e = 0; e < n; e++)
         for (int q = 0; q < s->nq; q++)
-            s->S_cs[s->nq * e + q] = s->S[e] + s->xi[q] * (s->S[e + 1] - s->S[e]);
+            s->S_cs[s->nq * e + q] = s->S[e] + s->rod->xi[q] * (s->S[e + 1] - s->S[e]);
     double sp = p->probe_S * p->L;
     int pe = 0;
     while (pe < n - 1 && s->S[pe + 1] < sp) pe++;
@@ -121,9 +120,7 @@ lce_split *lce_split_alloc(const lce_params *p)
             s->lit[s->nq * e + q] = lce_light_lit_fraction(p, a, b);
         }
     s->lit[s->n_cs] = lce_light_lit_fraction(p, sp, sp);
-    s->ph = lce_photo_alloc(p, s->n_all);
-    s->rod = lce_rod_alloc(p, s->S, n);
-    if (!s->ph || !s->rod) goto fail;
+    if (!(s->ph = lce_photo_alloc(p, s->n_all))) goto fail;
     if (s->use_heat && !(s->ht = lce_heat_alloc(p, s->n_all))) goto fail;
     theta_sections(s, s->theta0);
     for (int e = 0; e < n; e++) {
