@@ -52,9 +52,10 @@ void lce_photo_accept(lce_photo *ph);
  * thermal): eps_p = -C_ch n_c - C_th (T - T_0) (eq. 1),
  *   eps_bar[i] = <eps_p>            (spontaneous extension, eq. 10)
  *   kappa_s[i] = (A/I) <-z eps_p>   (spontaneous curvature [1/m], eq. 11)
- * <eps_p> is the layer mean (exact for layer averages); the first moment adds the
- * in-layer slope term eps'_j dz^3/12 (eps' from neighbouring layers) to z_j eps_j dz,
- * exact for linear profiles and O(dz^3) or better for smooth ones (midpoint alone: 1/n_z^2). */
+ * <eps_p> is the layer mean (exact for layer averages); the first moment is integrated by
+ * parts from the exact interface values of int eps dz with Gregory's rule (photochem.c):
+ * exact for polynomial profiles up to degree 4, ~6th order for smooth ones (the midpoint
+ * rule alone: 1/n_z^2). */
 void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
                       const double *T, double *eps_bar, double *kappa_s);
 

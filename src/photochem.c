@@ -36,10 +36,12 @@
  *
  * Strain moments (eqs. 1, 10, 11): <eps_p> = mean_j eps_j is exact for layer averages.
  * The first moment with layer-constant values, sum_j z_j eps_j dz, misses the slope inside
- * the layers (for a linear profile it is short by exactly 1/n_z^2 = 0.4% at n_z = 16), so
- * (A/I)<-z eps_p> = (12/h^3) sum_j -(z_j eps_j dz + eps'_j dz^3/12) with eps'_j from
- * neighbouring layers: exact for linear profiles, ~1e-6 relative for the bleaching profile
- * at n_z = 16 (test_photochem).
+ * the layers (for a linear profile it is short by exactly 1/n_z^2 = 0.4% at n_z = 16).
+ * Instead, by parts, int z eps dz = (h/2) F(h/2) - int F dz with F = int eps, which the
+ * layer averages give exactly at the interfaces, and Gregory's end-corrected trapezoid for
+ * int F dz (first_moment): exact for polynomial profiles up to degree 4, order ~6 on the
+ * bleaching profile (2-6e-7 relative at n_z = 8, 1e-10 at 32; test_photochem).  The
+ * slope-corrected midpoint rule it replaces was 1e-5 at n_z = 8 and converged irregularly.
  */
 #include "photochem.h"
 
@@ -285,6 +287,45 @@ void lce_photo_accept(lce_photo *ph)
     /* decay = on keeps no cache: the stale tags make step_exact refresh it if needed. */
 }
 
+/* First moment M = int z e dz over the thickness of the layer averages e_j = eps_p of
+ * eq. (1) from nc[j], T[j] (layer j on [-h/2 + j dz, -h/2 + (j+1) dz]).  By parts with
+ * F(z) = int_{-h/2}^z e, known exactly at the interfaces from the averages (F_k = dz
+ * sum_{j<k} e_j):
+ *   M = (h/2) F_N - int F dz,
+ * and int F dz by Gregory's rule, the trapezoid plus end corrections with the forward /
+ * backward differences of F up to order K = min(4, N) (exact for F of degree K + 1, error
+ * O(dz^(K+2)) for smooth F).  e is taken about its mean first (the moment of a constant is
+ * zero: Gregory is exact for linear F), which removes the cancellation between the two
+ * terms. */
+static double first_moment(int N, double dz, double mean, const double *nc, const double *T,
+                           double cch, double cth, double T0)
+{
+    static const double G[5] = {0.0, -1.0 / 12, -1.0 / 24, -19.0 / 720, -3.0 / 160};
+    static const double B[5][5] = {{1}, {1, 1}, {1, 2, 1}, {1, 3, 3, 1}, {1, 4, 6, 4, 1}};
+    const int K = N < 4 ? N : 4;
+    double Fs[5] = {0.0}, Fe[5] = {0.0};   /* F_0..F_K and F_N, F_{N-1}, .., F_{N-K} */
+    double F = 0.0, sum = 0.0;             /* running F_k and sum_{k=1}^{N-1} F_k */
+    for (int j = 0; j < N; j++) {
+        const double v = -cch * nc[j] - (T ? cth * (T[j] - T0) : 0.0) - mean;   /* eq. (1) */
+        F += dz * v;
+        if (j + 1 <= K) Fs[j + 1] = F;
+        if (j + 1 < N) sum += F;
+        if (j + 1 >= N - K) Fe[N - (j + 1)] = F;
+    }
+    const double FN = F;
+    double I = dz * (sum + 0.5 * FN);      /* trapezoid, F_0 = 0 */
+    for (int k = 1; k <= K; k++) {
+        double ds = 0.0, de = 0.0;
+        for (int i = 0; i <= k; i++) {
+            const double c = B[k][i];
+            ds += ((k - i) % 2 ? -c : c) * Fs[i];   /* forward difference at z = -h/2 */
+            de += (i % 2 ? -c : c) * Fe[i];         /* backward difference at z = +h/2 */
+        }
+        I += G[k] * dz * (de + (k % 2 ? -ds : ds));
+    }
+    return 0.5 * dz * N * FN - I;
+}
+
 void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
                       const double *T, double *eps_bar, double *kappa_s)
 {
@@ -296,26 +337,9 @@ void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
     for (int i = 0; i < n_cs; i++) {
         const double *n = nc + (size_t)i * n_z;
         const double *Ti = thermal ? T + (size_t)i * n_z : NULL;
-#define EPS(j) (-cch * n[(j)] - (thermal ? cth * (Ti[(j)] - T0) : 0.0))   /* eq. (1) */
-        double s0 = 0.0, s1 = 0.0, sl = 0.0;
-        for (int j = 0; j < n_z; j++) {
-            double eps = EPS(j);
-            double z = -0.5 * h + (j + 0.5) * dz;
-            s0 += eps;
-            s1 -= z * eps;
-        }
-        /* first-moment correction: int_layer z eps dz = z_j eps_j dz + eps'_j dz^3/12 + O(dz^5),
-         * eps'_j dz by central differences (one-sided second order at the faces); the sum
-         * telescopes to the layers next to the faces */
-        if (n_z >= 3) {
-            sl = 0.5 * (EPS(n_z - 1) + EPS(n_z - 2) - EPS(1) - EPS(0))       /* interior */
-               + 0.5 * (-3.0 * EPS(0) + 4.0 * EPS(1) - EPS(2))                /* bottom */
-               + 0.5 * (3.0 * EPS(n_z - 1) - 4.0 * EPS(n_z - 2) + EPS(n_z - 3)); /* top */
-        } else if (n_z == 2) {
-            sl = 2.0 * (EPS(1) - EPS(0));
-        }
-#undef EPS
-        eps_bar[i] = s0 / n_z;                                   /* eq. (10): <eps_p> */
-        kappa_s[i] = 12.0 / (h * h) * (s1 - sl * dz / 12.0) / n_z;   /* eq. (11): (A/I) <-z eps_p> */
+        double s0 = 0.0;
+        for (int j = 0; j < n_z; j++) s0 += -cch * n[j] - (Ti ? cth * (Ti[j] - T0) : 0.0);   /* eq. (1) */
+        eps_bar[i] = s0 / n_z;                                              /* eq. (10): <eps_p> */
+        kappa_s[i] = -12.0 / (h * h * h) * first_moment(n_z, dz, eps_bar[i], n, Ti, cch, cth, T0);  /* eq. (11) */
     }
 }

@@ -364,6 +364,26 @@ START_TEST(test_strain)
     lce_photo_strain(&p, 2, n_z, nc, T, eb, ks);
     ck_assert_double_eq_tol(eb[0], -p.C_th * 4.0, 1e-15);
     ck_assert_double_eq_tol(ks[1], 12.0 / (h * h) * p.C_th * 2e5 * mz2, 1e-9);
+    /* quartic n_c(z): layer averages exact, the moment by parts + Gregory's rule is exact
+     * (F of degree 5) at n_z = 4..8 */
+    for (int nz = 4; nz <= 8; nz++) {
+        const double c[5] = {0.4, 3e4, -2e9, 5e13, 3e18};   /* n(z) = sum c_k z^k, z in [-h/2, h/2] */
+        double dzz = h / nz, m_ex = 0.0, nq[8];
+        for (int k = 0; k < 5; k++)   /* int z n dz = sum c_k z^(k+2)/(k+2) */
+            m_ex += c[k] * (pow(h / 2, k + 2) - pow(-h / 2, k + 2)) / (k + 2);
+        for (int j = 0; j < nz; j++) {
+            double za = -h / 2 + j * dzz, zb = za + dzz, avg = 0.0;
+            for (int k = 0; k < 5; k++) avg += c[k] * (pow(zb, k + 1) - pow(za, k + 1)) / (k + 1);
+            nq[j] = avg / dzz;
+        }
+        lce_params pq = p;
+        pq.n_z = nz;
+        pq.effects = LCE_FX_CHEMICAL;
+        lce_photo_strain(&pq, 1, nz, nq, NULL, eb, ks);
+        double ks_ex = 12.0 / (h * h * h) * p.C_ch * m_ex;   /* (A/I)<-z eps>, eps = -C_ch n */
+        ck_assert_msg(fabs(ks[0] - ks_ex) <= 1e-12 * fabs(ks_ex), "n_z %d: quartic moment %.17g vs %.17g",
+                      nz, ks[0], ks_ex);
+    }
     /* top-lit bleaching contracts the top: spontaneous curvature > 0 (toward the light) */
     p.effects = LCE_FX_CHEMICAL;
     light_t L = {400.0, 0.0, 0.0, 1};
@@ -377,13 +397,14 @@ END_TEST
 START_TEST(test_strain_moment_accuracy)
 {
     /* kappa_s of the exact bleaching profile (layer averages exact) against the exact
-     * first moment (composite Simpson, 20000 panels): relative error at n_z = 16 and the
-     * gain over the plain midpoint moment (which is off by ~1/n_z^2). */
+     * first moment (composite Simpson, 20000 panels, error ~1e-16): relative error at
+     * n_z = 4, 8, 16, 32 and the observed order (Gregory's rule: ~6; the plain midpoint
+     * moment is off by ~1/n_z^2). */
     const double svals[3] = {0.05, 0.4, 2.0};
     for (int c = 0; c < 3; c++) {
-        double s = svals[c], e[3];
-        for (int r = 0; r < 3; r++) {
-            lce_params p = base(8 << r);
+        double s = svals[c], e[4];
+        for (int r = 0; r < 4; r++) {
+            lce_params p = base(4 << r);
             p.effects = LCE_FX_CHEMICAL;
             double nc[32], eb, ks;
             exact_bleach(&p, s, nc, NULL, 0.0);
@@ -399,10 +420,12 @@ START_TEST(test_strain_moment_accuracy)
             double ex = 12.0 / (h * h * h) * q;
             e[r] = fabs(ks - ex) / fabs(ex);
         }
-        fprintf(stderr, "kappa_s of bleaching profile, s = %g: rel err n_z 8/16/32: %.2e %.2e %.2e\n",
-                s, e[0], e[1], e[2]);
-        ck_assert_msg(e[1] <= 1e-5, "s %g: kappa_s rel err %g at n_z = 16", s, e[1]);
-        ck_assert(e[2] < e[0]);
+        fprintf(stderr, "kappa_s of bleaching profile, s = %g: rel err n_z 4/8/16/32: %.2e %.2e %.2e "
+                "%.2e, orders %.2f %.2f %.2f\n", s, e[0], e[1], e[2], e[3], log2(e[0] / e[1]),
+                log2(e[1] / e[2]), log2(e[2] / e[3]));
+        ck_assert_msg(e[0] <= 3e-5, "s %g: kappa_s rel err %g at n_z = 4", s, e[0]);
+        ck_assert_msg(e[1] <= 1e-6, "s %g: kappa_s rel err %g at n_z = 8", s, e[1]);
+        ck_assert_msg(log2(e[1] / e[2]) >= 5.0 && log2(e[2] / e[3]) >= 5.0, "s %g: order", s);
     }
 }
 END_TEST
