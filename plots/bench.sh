@@ -102,9 +102,9 @@ REF|n_s=160 n_z=16 dt=0.025
 EOF2
   ;;
   bend) cat <<'EOF2'
-r1|n_s=3 n_z=6
-r2|n_s=4 n_z=6
-r3|n_s=6 n_z=8
+r1|n_s=3 n_z=4
+r2|n_s=4 n_z=4
+r3|n_s=6 n_z=6
 r4|n_s=12 n_z=12 dt=0.025
 q1|quad_s=1 n_s=8 n_z=4
 q2|quad_s=1 n_s=20 n_z=8
