@@ -39,7 +39,7 @@
  * the layers (for a linear profile it is short by exactly 1/n_z^2 = 0.4% at n_z = 16).
  * Instead, by parts, int z eps dz = (h/2) F(h/2) - int F dz with F = int eps, which the
  * layer averages give exactly at the interfaces, and Gregory's end-corrected trapezoid for
- * int F dz (first_moment): exact for polynomial profiles up to degree 4, order ~6 on the
+ * int F dz (lce_photo_strain): exact for polynomial profiles up to degree 4, order ~6 on the
  * bleaching profile (2-6e-7 relative at n_z = 8, 1e-10 at 32; test_photochem).  The
  * slope-corrected midpoint rule it replaces was 1e-5 at n_z = 8 and converged irregularly.
  */
@@ -287,43 +287,27 @@ void lce_photo_accept(lce_photo *ph)
     /* decay = on keeps no cache: the stale tags make step_exact refresh it if needed. */
 }
 
-/* First moment M = int z e dz over the thickness of the layer averages e_j = eps_p of
- * eq. (1) from nc[j], T[j] (layer j on [-h/2 + j dz, -h/2 + (j+1) dz]).  By parts with
- * F(z) = int_{-h/2}^z e, known exactly at the interfaces from the averages (F_k = dz
- * sum_{j<k} e_j):
+/* Strain moments, eqs. (10)-(11).  The first moment M = int z eps dz from layer averages
+ * (layer j on [-h/2 + j dz, -h/2 + (j+1) dz]), by parts with F(z) = int_{-h/2}^z eps, which
+ * the averages give exactly at the interfaces (F_k = dz sum_{j<k} eps_j):
  *   M = (h/2) F_N - int F dz,
- * and int F dz by Gregory's rule, the trapezoid plus end corrections with the forward /
- * backward differences of F up to order K = min(4, N) (exact for F of degree K + 1, error
- * O(dz^(K+2)) for smooth F).  e is taken about its mean first (the moment of a constant is
- * zero: Gregory is exact for linear F), which removes the cancellation between the two
- * terms. */
-static double first_moment(int N, double dz, double mean, const double *nc, const double *T,
-                           double cch, double cth, double T0)
+ * int F dz by Gregory's rule, the trapezoid plus end corrections with the differences of F
+ * up to order K = min(4, N) (exact for F of degree K + 1, error O(dz^(K+2)) for smooth F).
+ * The trapezoid part alone is the midpoint moment sum_j z_j eps_j dz; with eps taken about
+ * its mean (F_N = 0) the corrections collapse to the first and last K layers:
+ *   M = sum_j z_j eps_j dz - dz^2 sum_{i=1..K} c_i (P_i - Q_i),
+ *   P_i = sum_{j<i} (eps_j - mean),  Q_i = sum_{j>=N-i} (eps_j - mean),
+ * c_i = (-1)^i sum_{k=i..K} G_k binom(k, i) with Gregory's G_k = -1/12, -1/24, -19/720,
+ * -3/160. */
+static void gregory_weights(int K, double *c)
 {
     static const double G[5] = {0.0, -1.0 / 12, -1.0 / 24, -19.0 / 720, -3.0 / 160};
     static const double B[5][5] = {{1}, {1, 1}, {1, 2, 1}, {1, 3, 3, 1}, {1, 4, 6, 4, 1}};
-    const int K = N < 4 ? N : 4;
-    double Fs[5] = {0.0}, Fe[5] = {0.0};   /* F_0..F_K and F_N, F_{N-1}, .., F_{N-K} */
-    double F = 0.0, sum = 0.0;             /* running F_k and sum_{k=1}^{N-1} F_k */
-    for (int j = 0; j < N; j++) {
-        const double v = -cch * nc[j] - (T ? cth * (T[j] - T0) : 0.0) - mean;   /* eq. (1) */
-        F += dz * v;
-        if (j + 1 <= K) Fs[j + 1] = F;
-        if (j + 1 < N) sum += F;
-        if (j + 1 >= N - K) Fe[N - (j + 1)] = F;
+    for (int i = 1; i <= K; i++) {
+        double v = 0.0;
+        for (int k = i; k <= K; k++) v += G[k] * B[k][i];
+        c[i] = (i % 2) ? -v : v;
     }
-    const double FN = F;
-    double I = dz * (sum + 0.5 * FN);      /* trapezoid, F_0 = 0 */
-    for (int k = 1; k <= K; k++) {
-        double ds = 0.0, de = 0.0;
-        for (int i = 0; i <= k; i++) {
-            const double c = B[k][i];
-            ds += ((k - i) % 2 ? -c : c) * Fs[i];   /* forward difference at z = -h/2 */
-            de += (i % 2 ? -c : c) * Fe[i];         /* backward difference at z = +h/2 */
-        }
-        I += G[k] * dz * (de + (k % 2 ? -ds : ds));
-    }
-    return 0.5 * dz * N * FN - I;
 }
 
 void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
@@ -334,12 +318,28 @@ void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
     const int thermal = (p->effects != LCE_FX_CHEMICAL) && T != NULL;
     const double cth = thermal ? p->C_th : 0.0;
     const double T0 = p->T_0;
+    const int K = n_z < 4 ? n_z : 4;
+    double c[5];
+    gregory_weights(K, c);
     for (int i = 0; i < n_cs; i++) {
         const double *n = nc + (size_t)i * n_z;
         const double *Ti = thermal ? T + (size_t)i * n_z : NULL;
-        double s0 = 0.0;
-        for (int j = 0; j < n_z; j++) s0 += -cch * n[j] - (Ti ? cth * (Ti[j] - T0) : 0.0);   /* eq. (1) */
-        eps_bar[i] = s0 / n_z;                                              /* eq. (10): <eps_p> */
-        kappa_s[i] = -12.0 / (h * h * h) * first_moment(n_z, dz, eps_bar[i], n, Ti, cch, cth, T0);  /* eq. (11) */
+#define EPS(j) (-cch * n[(j)] - (Ti ? cth * (Ti[(j)] - T0) : 0.0))   /* eq. (1) */
+        double s0 = 0.0, s1 = 0.0;
+        for (int j = 0; j < n_z; j++) {
+            const double e = EPS(j);
+            s0 += e;
+            s1 += (-0.5 * h + (j + 0.5) * dz) * e;
+        }
+        const double mean = s0 / n_z;
+        double P = 0.0, Q = 0.0, corr = 0.0;
+        for (int k = 1; k <= K; k++) {
+            P += EPS(k - 1) - mean;
+            Q += EPS(n_z - k) - mean;
+            corr += c[k] * (P - Q);
+        }
+#undef EPS
+        eps_bar[i] = mean;                                                   /* eq. (10) */
+        kappa_s[i] = -12.0 / (h * h * h) * (s1 * dz - dz * dz * corr);       /* eq. (11) */
     }
 }
