@@ -923,12 +923,13 @@ static void finish_dynamic(rod_priv *P, double dt, const double *eb)
 }
 
 /* Better start for Newton when inputs and motion are smooth in time: extrapolation of
- * the last accepted iterates to t + dt -- quadratic (three iterates, error O(dt^3)
- * against O(dt^2) for q_n) when quasi-static; linear when dynamic, where the iterates
- * carry the step-to-step jitter of the unresolved modes and the quadratic weights
- * (3, -3, 1) amplify it more than the linear ones (2, -1): measured on oscill, 6% fewer
- * Newton iterations and factorizations than quadratic (q_n + dt v_n is worse still:
- * v rings with period 2).  Used only if its residual is smaller than that of the plain
+ * the last accepted iterates to t + dt.  Quasi-static: quadratic (three iterates, error
+ * O(dt^3) against O(dt^2) for q_n).  Dynamic: the plain start q_n + dt v_n with the
+ * angles replaced by their linear extrapolation -- the iterates carry the step-to-step
+ * jitter of the unresolved modes, which quadratic weights (3, -3, 1) amplify more than
+ * linear ones (2, -1), and the angular velocity rings with period 2 while the
+ * translational one hardly does (measured on oscill: 14% fewer Newton iterations than
+ * the quadratic candidate).  Used only if its residual is smaller than that of the plain
  * start (input jumps, light switching then fall back); the residual is kept for
  * Newton's first test.  Changes the iteration count only, not the converged state. */
 static void predict(rod_priv *P, int dyn, double dts, const double *eb, const double *ks)
@@ -943,8 +944,12 @@ static void predict(rod_priv *P, int dyn, double dts, const double *eb, const do
     }
     double r0, r1;
     if (evaluate(P, P->u, dyn, dts, eb, ks, P->R, NULL, &r0) != LCE_OK) return;
-    for (int i = 0; i < P->N; i++)
-        P->ut[i] = l0 * P->u_acc[i] + l1 * P->uh1[i] + (l2 != 0.0 ? l2 * P->uh2[i] : 0.0);
+    if (dyn) {
+        memcpy(P->ut, P->u, (size_t)P->N * sizeof *P->ut);
+        for (int i = 2; i < P->N; i += 5) P->ut[i] = l0 * P->u_acc[i] + l1 * P->uh1[i];
+    } else
+        for (int i = 0; i < P->N; i++)
+            P->ut[i] = l0 * P->u_acc[i] + l1 * P->uh1[i] + l2 * P->uh2[i];
     if (evaluate(P, P->ut, dyn, dts, eb, ks, P->du, NULL, &r1) == LCE_OK && r1 < r0) {
         double *x = P->u;
         P->u = P->ut;
