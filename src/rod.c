@@ -73,8 +73,9 @@
  * gravity is solved in closed form (f = 0, see Exactness above; no Newton, no LU);
  * otherwise Newton.  Newton: start from the last iterate (first call of a step: the
  * accepted state, or q_n + dt v_n when dynamic, replaced by the extrapolation of the
- * last accepted iterates when that has the smaller residual, see predict()), backtracking line search on the scaled residual norm, stop when the
- * scaled update is <= 1e-10 (quadratic convergence then leaves ~1e-20) or the residual
+ * last accepted iterates when that has the smaller residual, see predict()),
+ * backtracking line search on the scaled residual norm, stop when the scaled update is
+ * <= 1e-10 (quadratic convergence then leaves ~1e-20) or the residual
  * is at round-off.  Modified Newton: the band LU is kept across iterations, split
  * calls and steps (same mode and dt) while the full step it gives contracts by
  * <= RHO_REUSE; else the Jacobian is refactored at the current iterate (r->true_newton
@@ -118,9 +119,7 @@ typedef struct rod_priv {
     double *v_acc, *a_acc;/* [3(n+1)] accepted */
     double *R, *du, *ut;  /* [N] scratch */
     double *eb_acc, *ks_acc, *eb_cur, *ks_cur, *eb_sub, *ks_sub; /* [n] element means */
-    int nq;               /* cross-sections per element (quad_s): inputs come per section */
-    double xi[2];         /* their element coordinates (midpoint, or 2-point Gauss) */
-    double *ebq, *ksq;    /* [nq n] section inputs of the current call */
+    double *ebq, *ksq;    /* [nq n] section inputs of the current call (nq, xi: lce_rod) */
     double *thq, *thq_acc;/* [nq n] angle at the sections: current, accepted */
     int hi;               /* closed form of 4th order along S (EXACT_CF with nq = 2) */
     double dt_cur;        /* scaled dt of the last call */
@@ -324,23 +323,18 @@ static void hdiv(double d0, double d1, double *H, double *H1)
         const int K = (x0 < 0.01 && x1 < 0.01) ? 6 : 9;
         const double sa = x0 + x1, pb = x0 * x1;
         double g2 = 0.0, g1 = 1.0, q2 = 0.0, q1 = 0.0, a = HC[1], b = 0.0;
-        if (!H1)
-            for (int k = 2; k <= K; k++) {   /* g = G_k */
-                const double g = sa * g1 - pb * g2;
-                a += HC[k] * g;
-                g2 = g1;
-                g1 = g;
-            }
-        else
-            for (int k = 2; k <= K; k++) {   /* g = G_k, q = dG_k/dx1 */
-                const double g = sa * g1 - pb * g2, q = g1 + sa * q1 - x0 * g2 - pb * q2;
-                a += HC[k] * g;
+        for (int k = 2; k <= K; k++) {   /* g = G_k, q = dG_k/dx1 (only for H1) */
+            const double g = sa * g1 - pb * g2;
+            a += HC[k] * g;
+            if (H1) {
+                const double q = g1 + sa * q1 - x0 * g2 - pb * q2;
                 b += HC[k] * q;
-                g2 = g1;
-                g1 = g;
                 q2 = q1;
                 q1 = q;
             }
+            g2 = g1;
+            g1 = g;
+        }
         *H = (d0 + d1) * a;
         if (H1) *H1 = a + 2.0 * d1 * (d0 + d1) * b;
         return;
@@ -728,11 +722,11 @@ static int newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb,
 /* ---- output ------------------------------------------------------------------------- */
 
 /* theta at the cross-sections of a linear-theta element state u */
-static void sections_linear(const rod_priv *P, const double *u, double *thq)
+static void sections_linear(const lce_rod *r, const double *u, double *thq)
 {
-    for (int e = 0; e < P->n; e++)
-        for (int q = 0; q < P->nq; q++)
-            thq[P->nq * e + q] = (1.0 - P->xi[q]) * u[5 * e + 2] + P->xi[q] * u[5 * e + 7];
+    for (int e = 0; e < r->n_s; e++)
+        for (int q = 0; q < r->nq; q++)
+            thq[r->nq * e + q] = (1.0 - r->xi[q]) * u[5 * e + 2] + r->xi[q] * u[5 * e + 7];
 }
 
 static void publish(lce_rod *r, rod_priv *P, const double *eb, const double *ks)
@@ -778,8 +772,8 @@ static void publish(lce_rod *r, rod_priv *P, const double *eb, const double *ks)
         r->M[e] = Mt * P->Es;
         ee += ds * (0.5 * Mt * Mt + 0.5 * fc * fc / P->a);
     }
-    if (!P->hi) sections_linear(P, u, P->thq);
-    memcpy(r->theta_q, P->thq, (size_t)(P->nq * n) * sizeof(double));
+    if (!P->hi) sections_linear(r, u, P->thq);
+    memcpy(r->theta_q, P->thq, (size_t)(r->nq * n) * sizeof(double));
     r->E_kin = ek * P->Es;
     r->E_el = ee * P->Es;
     r->E_grav = eg * P->Es;
@@ -819,8 +813,8 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
     for (size_t k = 0; k < sizeof node3 / sizeof *node3; k++)
         fail |= !(*node3[k] = calloc((size_t)(3 * nn), sizeof(double)));
     fail |= !(P->pre = calloc((size_t)(PRE * n), sizeof(double)));
-    P->nq = p->quad_s == 2 ? 2 : 1;
-    const size_t nqn = (size_t)(P->nq * n);
+    r->nq = p->quad_s == 2 ? 2 : 1;
+    const size_t nqn = (size_t)(r->nq * n);
     fail |= !(r->theta_q = calloc(nqn, sizeof(double))) | !(P->ebq = calloc(nqn, sizeof(double))) |
             !(P->ksq = calloc(nqn, sizeof(double))) | !(P->thq = calloc(nqn, sizeof(double))) |
             !(P->thq_acc = calloc(nqn, sizeof(double)));
@@ -862,15 +856,12 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s)
     memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
     memcpy(P->eb_cur, P->eb_acc, (size_t)n * sizeof(double));
     memcpy(P->ks_cur, P->ks_acc, (size_t)n * sizeof(double));
-    if (P->nq == 1) P->xi[0] = 0.5;
+    if (r->nq == 1) r->xi[0] = 0.5;
     else {
-        P->xi[0] = 0.5 - 0.5 / sqrt(3.0);
-        P->xi[1] = 0.5 + 0.5 / sqrt(3.0);
+        r->xi[0] = 0.5 - 0.5 / sqrt(3.0);
+        r->xi[1] = 0.5 + 0.5 / sqrt(3.0);
     }
-    r->nq = P->nq;
-    r->xi[0] = P->xi[0];
-    r->xi[1] = P->xi[1];
-    sections_linear(P, P->u_acc, P->thq_acc);   /* the arc: theta linear in S */
+    sections_linear(r, P->u_acc, P->thq_acc);   /* the arc: theta linear in S */
     memcpy(P->thq, P->thq_acc, nqn * sizeof(double));
     P->need_init = P->dyn;
     P->fresh = 1;
@@ -973,6 +964,33 @@ typedef struct rod_method {
     int dyn;           /* uses inertia (Newmark) */
 } rod_method;
 
+/* Order-4 element (below): theta at local coordinate xi of an element from angle ta
+ * (length ds, section values k1, k2 of kappa_s at the Gauss points; k ds an angle). */
+static inline double cf4_theta(double ds, double k1, double k2, double ta, double xi)
+{
+    return ta + ds * (0.5 * (k1 + k2) * xi + 0.5 * sqrt(3.0) * (k2 - k1) * (xi * xi - xi));
+}
+
+/* One order-4 element over [0, xi] (e1, e2: eps_bar at the Gauss points): the position
+ * increment (dx, dy) by 3-point Gauss on [0, xi] and theta(xi). */
+static void cf4_partial(double ds, double k1, double k2, double e1, double e2, double ta,
+                        double xi, double *dx, double *dy, double *th)
+{
+    static const double G3X[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+    static const double G3W[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+    const double eb = 0.5 * (e1 + e2), de = sqrt(3.0) * (e2 - e1);
+    double x = 0.0, y = 0.0;
+    for (int g = 0; g < 3; g++) {
+        const double z = xi * G3X[g], t = cf4_theta(ds, k1, k2, ta, z);
+        const double w = xi * G3W[g] * ds * (1.0 + eb + de * (z - 0.5));
+        x += w * cos(t);
+        y += w * sin(t);
+    }
+    *dx = x;
+    *dy = y;
+    *th = cf4_theta(ds, k1, k2, ta, xi);
+}
+
 /* Closed form of 4th order along S (quad_s = 2, EXACT_CF): with f = 0, eqs. (6)-(7) are
  * theta' = kappa_s, r' = (1 + eps_bar) t(theta).  On each element kappa_s and eps_bar are
  * interpolated linearly through their values at the two Gauss sections xi+-, so
@@ -980,35 +998,12 @@ typedef struct rod_method {
  *   theta_b = theta_a + dS kbar   (2-point Gauss: exact for cubic kappa_s),
  * and r_b - r_a = dS int_0^1 (1 + eps) t(theta) dxi by 3-point Gauss.  The interpolation
  * error of theta is odd about the element midpoint, so it cancels in both rules at leading
- * order: tip error O(dS^4) (measured in test_rod.c).  The angle the light sees at the
- * sections is theta(xi+-) = theta_a + dS [kbar xi+- - sqrt(3) (k2 - k1)/12].  A uniform
- * kappa_s is no longer integrated exactly (3-point Gauss on the arc: relative error
- * ~ (dS kappa)^6/2e6, 6e-12 at dS kappa = 0.15). */
-/* One element of the order-4 closed form from angle ta over [0, xi] (length ds, section
- * values k1, k2 of kappa_s and e1, e2 of eps_bar, in units with k ds an angle): the
- * position increment (dx, dy) by 3-point Gauss on [0, xi] and theta(xi). */
-static void cf4_partial(double ds, double k1, double k2, double e1, double e2, double ta,
-                        double xi, double *dx, double *dy, double *th)
-{
-    static const double G3X[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
-    static const double G3W[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
-    const double r3 = sqrt(3.0), kb = 0.5 * (k1 + k2), dk = r3 * (k2 - k1);
-    const double eb = 0.5 * (e1 + e2), de = r3 * (e2 - e1);
-    double x = 0.0, y = 0.0;
-    for (int g = 0; g < 3; g++) {
-        const double z = xi * G3X[g], t = ta + ds * (kb * z + 0.5 * dk * (z * z - z));
-        const double w = xi * G3W[g] * ds * (1.0 + eb + de * (z - 0.5));
-        x += w * cos(t);
-        y += w * sin(t);
-    }
-    *dx = x;
-    *dy = y;
-    *th = ta + ds * (kb * xi + 0.5 * dk * (xi * xi - xi));
-}
-
+ * order: tip error O(dS^4) (measured in test_rod.c).  The light sees theta(xi+-).  A
+ * uniform kappa_s is no longer integrated exactly (3-point Gauss on the arc: relative
+ * error ~ (dS kappa)^6/2e6, 6e-12 at dS kappa = 0.15). */
 static int solve_exact_cf4(lce_rod *r, rod_priv *P)
 {
-    const double r3 = sqrt(3.0), L = P->L;
+    const double L = P->L;
     double *u = P->u;
     u[0] = u[1] = u[2] = 0.0;
     int finite = 1;
@@ -1021,8 +1016,7 @@ static int solve_exact_cf4(lce_rod *r, rod_priv *P)
         u[a + 5] = u[a] + dx;
         u[a + 6] = u[a + 1] + dy;
         u[a + 7] = thb;                                 /* 2-point Gauss of kappa_s */
-        for (int q = 0; q < 2; q++)
-            P->thq[2 * e + q] = u[a + 2] + ds * (0.5 * (k1 + k2) * P->xi[q] - r3 * (k2 - k1) / 12.0);
+        for (int q = 0; q < 2; q++) P->thq[2 * e + q] = cf4_theta(ds, k1, k2, u[a + 2], r->xi[q]);
         finite &= isfinite(u[a + 5]) && isfinite(u[a + 6]) && isfinite(u[a + 7]);
     }
     r->n_hist = 1;
@@ -1123,7 +1117,7 @@ int lce_rod_set_method(lce_rod *r, lce_rod_method m)
     if (m == LCE_ROD_EXACT_CF && (P->clamp_end || r->p->gravity != 0.0)) return LCE_EARG;
     P->meth = &METHODS[m];
     r->method = P->meth->name;
-    P->hi = m == LCE_ROD_EXACT_CF && P->nq == 2;
+    P->hi = m == LCE_ROD_EXACT_CF && r->nq == 2;
     if (P->hi) r->method = "quasi-static-exact-f0-order4";
     r->order_S = P->hi ? 4 : 2;
     P->lu_ok = 0;
@@ -1133,11 +1127,11 @@ int lce_rod_set_method(lce_rod *r, lce_rod_method m)
 
 /* Element means of the section inputs: the midpoint value (nq = 1) or the 2-point Gauss
  * mean (nq = 2), what the linear-theta element takes (eqs. 10-11). */
-static void element_means(const rod_priv *P, const double *ebq, const double *ksq, double *eb,
+static void element_means(const lce_rod *r, const double *ebq, const double *ksq, double *eb,
                           double *ks)
 {
-    const int nq = P->nq;
-    for (int e = 0; e < P->n; e++) {
+    const int nq = r->nq;
+    for (int e = 0; e < r->n_s; e++) {
         double a = 0.0, b = 0.0;
         for (int q = 0; q < nq; q++) {
             a += ebq[nq * e + q];
@@ -1155,9 +1149,9 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
     int rc, iters = 0;
     const double dts = dt / P->T0;
     if (dyn && !(dts > 0)) return LCE_EARG;  /* before any state change */
-    memcpy(P->ebq, eps_bar, (size_t)(P->nq * n) * sizeof *eps_bar);
-    memcpy(P->ksq, kappa_s, (size_t)(P->nq * n) * sizeof *kappa_s);
-    element_means(P, eps_bar, kappa_s, P->eb_cur, P->ks_cur);
+    memcpy(P->ebq, eps_bar, (size_t)(r->nq * n) * sizeof *eps_bar);
+    memcpy(P->ksq, kappa_s, (size_t)(r->nq * n) * sizeof *kappa_s);
+    element_means(r, eps_bar, kappa_s, P->eb_cur, P->ks_cur);
     const double *eb = P->eb_cur, *ks = P->ks_cur;
     if (P->need_init) {   /* N_0 = EA (eps - eps_bar) of the initial shape, eq. (10) */
         for (int e = 0; e < n; e++) {
@@ -1208,7 +1202,7 @@ void lce_rod_accept(lce_rod *r)
     memcpy(P->ks_acc, P->ks_cur, (size_t)P->n * sizeof *P->ks_acc);
     memcpy(P->N_acc, P->N_cur, (size_t)P->n * sizeof *P->N_acc);
     memcpy(P->Q_acc, P->Q_cur, (size_t)P->n * sizeof *P->Q_acc);
-    memcpy(P->thq_acc, P->thq, (size_t)(P->nq * P->n) * sizeof *P->thq);
+    memcpy(P->thq_acc, P->thq, (size_t)(r->nq * P->n) * sizeof *P->thq);
     P->fresh = 1;
 }
 
@@ -1222,7 +1216,7 @@ void lce_rod_reject(lce_rod *r)
     memcpy(P->ks_cur, P->ks_acc, (size_t)P->n * sizeof *P->ks_cur);
     memcpy(P->N_cur, P->N_acc, (size_t)P->n * sizeof *P->N_cur);
     memcpy(P->Q_cur, P->Q_acc, (size_t)P->n * sizeof *P->Q_cur);
-    memcpy(P->thq, P->thq_acc, (size_t)(P->nq * P->n) * sizeof *P->thq);
+    memcpy(P->thq, P->thq_acc, (size_t)(r->nq * P->n) * sizeof *P->thq);
     P->fresh = 1;
     P->bad = 0;
     publish(r, P, P->eb_acc, P->ks_acc);
@@ -1272,6 +1266,6 @@ int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kap
     double rn, dts = dt / P->T0;
     int dyn = P->dyn && dts > 0;
     if (dyn) prep_step(P);
-    element_means(P, eps_bar, kappa_s, P->eb_sub, P->ks_sub);   /* scratch */
+    element_means(r, eps_bar, kappa_s, P->eb_sub, P->ks_sub);   /* scratch */
     return evaluate(P, u, dyn, dts, P->eb_sub, P->ks_sub, res, jac, &rn);
 }
