@@ -375,14 +375,9 @@ static void shape_rows(const lce_split *s, lce_table *sh, lce_table *pr)
     /* every node, and on coarse meshes points in between (>= SHAPE_MIN rows a shape) */
     const int sub = (SHAPE_MIN + s->n_s - 1) / s->n_s;
     for (int e = 0; e < s->n_s; e++)
-        for (int k = 0; k < sub; k++) {
+        for (int k = 0; k < sub; k++) {   /* xi = 0 is node e itself */
             double xi = (double)k / sub, v[5] = {s->t, s->S[e] + xi * (s->S[e + 1] - s->S[e])};
-            if (k == 0) {
-                v[2] = r->x[e];
-                v[3] = r->y[e];
-                v[4] = r->theta[e];
-            } else
-                lce_rod_shape_at(r, e, xi, &v[2], &v[3], &v[4]);
+            lce_rod_shape_at(r, e, xi, &v[2], &v[3], &v[4]);
             lce_table_row(sh, v);
         }
     double tip[5] = {s->t, s->S[s->n_s], r->x[s->n_s], r->y[s->n_s], r->theta[s->n_s]};
