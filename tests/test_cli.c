@@ -9,13 +9,11 @@
  */
 #include <check.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "params.h"
@@ -40,32 +38,9 @@ static result run_in(const char *cwd, const char *const *args)
     char po[PATH_MAX + 32], pe[PATH_MAX + 32];
     snprintf(po, sizeof po, "%s/stdout.%d", tmp, seq);
     snprintf(pe, sizeof pe, "%s/stderr.%d", tmp, seq++);
-    const char *argv[64];
-    int n = 0;
-    argv[n++] = bin;
-    while (args[n - 1] && n < 63) { argv[n] = args[n - 1]; n++; }
-    argv[n] = NULL;
-    fflush(NULL);
-    pid_t pid = fork();
-    ck_assert_int_ge(pid, 0);
-    if (pid == 0) {
-        int fo = open(po, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int fe = open(pe, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int fi = open("/dev/null", O_RDONLY);
-        if (fo < 0 || fe < 0 || fi < 0) _exit(126);
-        dup2(fi, 0);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        if (chdir(cwd ? cwd : root) != 0) _exit(126);
-        char *av[64];
-        for (int i = 0; i <= n; i++) av[i] = argv[i] ? strdup(argv[i]) : NULL;
-        execv(bin, av);
-        _exit(127);
-    }
-    int ws;
-    ck_assert_int_eq(waitpid(pid, &ws, 0), pid);
+    const int status = bin_wait(bin_spawn(bin, cwd ? cwd : root, args, po, pe));
     result r;
-    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+    r.status = status;
     r.out = read_all(po, &r.nout);
     r.err = read_all(pe, &r.nerr);
     ck_assert_msg(r.out && r.err, "cannot read the captured output of the run");
@@ -120,15 +95,7 @@ static void assert_refused(result *r, const char *what, const char *prefix, cons
 
 static void setup(void)
 {
-    if (!getcwd(root, sizeof root)) ck_abort_msg("getcwd: %s", strerror(errno));
-    const char *b = getenv("LCE_BIN");
-    if (!b || !*b) b = "bin/lcebeam";
-    if (access(b, X_OK) != 0 && strcmp(b, "bin/lcebeam") == 0) {
-        if (system("make bin/lcebeam >/dev/null 2>&1") != 0) fprintf(stderr, "make bin/lcebeam failed\n");
-    }
-    /* absolute, because some runs chdir into the scratch directory */
-    if (b[0] == '/') snprintf(bin, sizeof bin, "%s", b);
-    else if ((size_t)snprintf(bin, sizeof bin, "%s/%s", root, b) >= sizeof bin) ck_abort_msg("path too long");
+    bin_locate(bin, root);
     snprintf(tmp, sizeof tmp, "/tmp/lce_test_cli.XXXXXX");
     if (!mkdtemp(tmp)) ck_abort_msg("mkdtemp: %s", strerror(errno));
 }

@@ -5,15 +5,12 @@
  * the residual, partial history kept). */
 #include <check.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -25,11 +22,7 @@ static char tmp[PATH_MAX];
 
 static void setup(void)
 {
-    if (!getcwd(root, sizeof root)) ck_abort_msg("getcwd: %s", strerror(errno));
-    const char *b = getenv("LCE_BIN");
-    if (!b || !*b) b = "bin/lcebeam";
-    if (b[0] == '/') snprintf(bin, sizeof bin, "%s", b);
-    else if ((size_t)snprintf(bin, sizeof bin, "%s/%s", root, b) >= sizeof bin) ck_abort_msg("path too long");
+    bin_locate(bin, root);
     snprintf(tmp, sizeof tmp, "/tmp/lce_test_run.XXXXXX");
     if (!mkdtemp(tmp)) ck_abort_msg("mkdtemp: %s", strerror(errno));
 }
@@ -50,35 +43,7 @@ static pid_t spawn(const char *tag, const char *const *args)
     char po[PATH_MAX + 32], pe[PATH_MAX + 32];
     snprintf(po, sizeof po, "%s/%s.stdout", tmp, tag);
     snprintf(pe, sizeof pe, "%s/%s.stderr", tmp, tag);
-    char *av[64];
-    int n = 0;
-    av[n++] = bin;
-    for (int i = 0; args[i] && n < 63; i++) av[n++] = (char *)(uintptr_t)args[i];
-    av[n] = NULL;
-    fflush(NULL);
-    pid_t pid = fork();
-    ck_assert_int_ge(pid, 0);
-    if (pid == 0) {
-        int fo = open(po, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int fe = open(pe, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int fi = open("/dev/null", O_RDONLY);
-        if (fo < 0 || fe < 0 || fi < 0) _exit(126);
-        dup2(fi, 0);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        if (chdir(root) != 0) _exit(126);
-        signal(SIGINT, SIG_DFL);
-        execv(bin, av);
-        _exit(127);
-    }
-    return pid;
-}
-
-static int wait_status(pid_t pid)
-{
-    int ws;
-    ck_assert_int_eq(waitpid(pid, &ws, 0), pid);
-    return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+    return bin_spawn(bin, root, args, po, pe);
 }
 
 static char *stderr_of(const char *tag, size_t *n)
@@ -139,7 +104,7 @@ START_TEST(short_run_writes_complete_files)
     out_dir(dir, sizeof dir, "ok");
     const char *args[] = {"run", "data/bend.scene", "--set", "t_end=1", "--set", "n_s=8", "--set", "n_z=4",
                           "--out", dir, NULL};
-    int st = wait_status(spawn("ok", args));
+    int st = bin_wait(spawn("ok", args));
     size_t ne;
     char *err = stderr_of("ok", &ne);
     ck_assert_msg(st == 0, "exit %d: %s", st, err);
@@ -212,7 +177,7 @@ START_TEST(sigint_keeps_partial_output_and_exits_130)
     for (int k = 0; k < 200 && !exists(dir, "history.partial.tsv"); k++) sleep_s(0.01);
     sleep_s(0.3);
     ck_assert_int_eq(kill(pid, SIGINT), 0);
-    int st = wait_status(pid);
+    int st = bin_wait(pid);
     size_t ne;
     char *err = stderr_of("int", &ne);
     fprintf(stderr, "SIGINT: exit %d, stderr: %s", st, err);
@@ -242,7 +207,7 @@ START_TEST(solver_failure_exits_3_with_one_line)
     out_dir(dir, sizeof dir, "fail");
     const char *args[] = {"run", "data/bend.scene", "--set", "split_max=1", "--set", "split_tol=1e-15",
                           "--set", "dt_min=1e-6", "--set", "n_s=8", "--set", "n_z=4", "--out", dir, NULL};
-    int st = wait_status(spawn("fail", args));
+    int st = bin_wait(spawn("fail", args));
     size_t ne;
     char *err = stderr_of("fail", &ne);
     fprintf(stderr, "solver failure: exit %d, stderr: %s", st, err);

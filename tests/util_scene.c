@@ -2,10 +2,18 @@
 #include "util_scene.h"
 
 #include <check.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
+#include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "light.h"
 
@@ -86,4 +94,50 @@ char *read_all(const char *path, size_t *n)
     buf[len] = '\0';
     *n = len;
     return buf;
+}
+
+void bin_locate(char *bin, char *root)
+{
+    if (!getcwd(root, PATH_MAX)) ck_abort_msg("getcwd: %s", strerror(errno));
+    const char *b = getenv("LCE_BIN");
+    if (!b || !*b) b = "bin/lcebeam";
+    if (access(b, X_OK) != 0 && strcmp(b, "bin/lcebeam") == 0) {
+        if (system("make bin/lcebeam >/dev/null 2>&1") != 0) fprintf(stderr, "make bin/lcebeam failed\n");
+    }
+    if (b[0] == '/') snprintf(bin, PATH_MAX, "%s", b);
+    else if ((size_t)snprintf(bin, PATH_MAX, "%s/%s", root, b) >= PATH_MAX) ck_abort_msg("path too long");
+}
+
+pid_t bin_spawn(const char *bin, const char *cwd, const char *const *args, const char *out,
+                const char *err)
+{
+    char *av[64];
+    int n = 0;
+    av[n++] = (char *)(uintptr_t)bin;
+    for (int i = 0; args[i] && n < 63; i++) av[n++] = (char *)(uintptr_t)args[i];
+    av[n] = NULL;
+    fflush(NULL);
+    pid_t pid = fork();
+    ck_assert_int_ge(pid, 0);
+    if (pid == 0) {
+        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fe = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fi = open("/dev/null", O_RDONLY);
+        if (fo < 0 || fe < 0 || fi < 0) _exit(126);
+        dup2(fi, 0);
+        dup2(fo, 1);
+        dup2(fe, 2);
+        if (chdir(cwd) != 0) _exit(126);
+        signal(SIGINT, SIG_DFL);
+        execv(bin, av);
+        _exit(127);
+    }
+    return pid;
+}
+
+int bin_wait(pid_t pid)
+{
+    int ws;
+    ck_assert_int_eq(waitpid(pid, &ws, 0), pid);
+    return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
 }

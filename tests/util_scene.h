@@ -1,7 +1,10 @@
 /* util_scene.h -- helpers shared by the Check suites that drive the coupled solver:
- * load a shipped scene, apply a setting, step to a time, scratch directories. */
+ * load a shipped scene, apply a setting, step to a time, scratch directories; and by the
+ * suites that run the binary: find it, start it with captured output, wait for it. */
 #ifndef LCE_TEST_UTIL_SCENE_H
 #define LCE_TEST_UTIL_SCENE_H
+
+#include <sys/types.h>
 
 #include "split.h"
 
@@ -24,5 +27,16 @@ void rm_tmp(void);
 int exists(const char *dir, const char *name);
 /* The whole file, NUL-terminated (malloc'ed, *n bytes), or NULL if it cannot be opened. */
 char *read_all(const char *path, size_t *n);
+
+/* The program under test, $LCE_BIN (default bin/lcebeam, built with make if missing), as
+ * an absolute path into bin[PATH_MAX] (runs may chdir); the repository root (the cwd of
+ * the suite) into root[PATH_MAX]. */
+void bin_locate(char *bin, char *root);
+/* Start bin with args (NULL-terminated, without argv[0]) in directory cwd, stdin from
+ * /dev/null, stdout and stderr into the files out and err.  Returns the child's pid. */
+pid_t bin_spawn(const char *bin, const char *cwd, const char *const *args, const char *out,
+                const char *err);
+/* Wait for the child: its exit status, or 128 + the signal that ended it. */
+int bin_wait(pid_t pid);
 
 #endif
