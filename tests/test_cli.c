@@ -93,19 +93,8 @@ static void assert_refused(result *r, const char *what, const char *prefix, cons
 
 /* ---------------------------------------------------------------- fixture */
 
-static void setup(void)
-{
-    bin_locate(bin, root);
-    snprintf(tmp, sizeof tmp, "/tmp/lce_test_cli.XXXXXX");
-    if (!mkdtemp(tmp)) ck_abort_msg("mkdtemp: %s", strerror(errno));
-}
-
-static void teardown(void)
-{
-    char cmd[PATH_MAX + 32];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
-}
+static void setup(void) { bin_setup(bin, root, tmp, "cli"); }
+static void teardown(void) { bin_teardown(tmp); }
 
 START_TEST(test_binary_exists)
 {

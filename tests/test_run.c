@@ -20,19 +20,8 @@ static char bin[PATH_MAX];
 static char root[PATH_MAX];
 static char tmp[PATH_MAX];
 
-static void setup(void)
-{
-    bin_locate(bin, root);
-    snprintf(tmp, sizeof tmp, "/tmp/lce_test_run.XXXXXX");
-    if (!mkdtemp(tmp)) ck_abort_msg("mkdtemp: %s", strerror(errno));
-}
-
-static void teardown(void)
-{
-    char cmd[PATH_MAX + 32];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
-}
+static void setup(void) { bin_setup(bin, root, tmp, "run"); }
+static void teardown(void) { bin_teardown(tmp); }
 
 
 

@@ -96,7 +96,7 @@ char *read_all(const char *path, size_t *n)
     return buf;
 }
 
-void bin_locate(char *bin, char *root)
+void bin_setup(char *bin, char *root, char *tmp, const char *suite)
 {
     if (!getcwd(root, PATH_MAX)) ck_abort_msg("getcwd: %s", strerror(errno));
     const char *b = getenv("LCE_BIN");
@@ -106,6 +106,15 @@ void bin_locate(char *bin, char *root)
     }
     if (b[0] == '/') snprintf(bin, PATH_MAX, "%s", b);
     else if ((size_t)snprintf(bin, PATH_MAX, "%s/%s", root, b) >= PATH_MAX) ck_abort_msg("path too long");
+    snprintf(tmp, PATH_MAX, "/tmp/lce_test_%s.XXXXXX", suite);
+    if (!mkdtemp(tmp)) ck_abort_msg("mkdtemp: %s", strerror(errno));
+}
+
+void bin_teardown(const char *tmp)
+{
+    char cmd[PATH_MAX + 32];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
+    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
 }
 
 pid_t bin_spawn(const char *bin, const char *cwd, const char *const *args, const char *out,

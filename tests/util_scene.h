@@ -28,10 +28,13 @@ int exists(const char *dir, const char *name);
 /* The whole file, NUL-terminated (malloc'ed, *n bytes), or NULL if it cannot be opened. */
 char *read_all(const char *path, size_t *n);
 
-/* The program under test, $LCE_BIN (default bin/lcebeam, built with make if missing), as
- * an absolute path into bin[PATH_MAX] (runs may chdir); the repository root (the cwd of
- * the suite) into root[PATH_MAX]. */
-void bin_locate(char *bin, char *root);
+/* Fixture of a binary-level suite: the program under test, $LCE_BIN (default
+ * bin/lcebeam, built with make if missing), as an absolute path into bin[PATH_MAX] (runs
+ * may chdir); the repository root (the cwd of the suite) into root[PATH_MAX]; a fresh
+ * scratch directory /tmp/lce_test_SUITE.XXXXXX into tmp[PATH_MAX].  bin_teardown removes
+ * the scratch directory. */
+void bin_setup(char *bin, char *root, char *tmp, const char *suite);
+void bin_teardown(const char *tmp);
 /* Start bin with args (NULL-terminated, without argv[0]) in directory cwd, stdin from
  * /dev/null, stdout and stderr into the files out and err.  Returns the child's pid. */
 pid_t bin_spawn(const char *bin, const char *cwd, const char *const *args, const char *out,
