@@ -588,30 +588,36 @@ static int table_resume(lce_table *t, lce_out *o, int k)
     long long skip = same ? (long long)(l2 + 1 - cmp) : 0;
     if (!same || keep < skip || lseek(in, skip, SEEK_SET) != skip) {
         close(in);
-        errno = EINVAL;
-        table_error_at(t, "continue from (not the checkpoint's run, other columns, or shorter than the checkpoint)", src);
+        if (!o->why[0])
+            snprintf(o->why, sizeof o->why, "cannot continue from %.4200s: %s", src,
+                     same ? "it is shorter than its checkpoint says" : "its header names another run or other columns");
         return LCE_EIO;
     }
     int fd = lce_out_tmp_open(o);
-    int bad = fd < 0 || write_all(fd, t->buf, t->used) != 0;
+    int bad = fd < 0 || write_all(fd, t->buf, t->used) != 0, e = errno;
     long long left = keep - skip, copied = (long long)t->used;
     char last = '\n';
+    const char *why = NULL;
     while (!bad && left > 0) {
         size_t want = left < (long long)room ? (size_t)left : room;
         r = read_some(in, cmp, want);
-        if (r <= 0) { bad = 1; break; }
+        if (r <= 0) { why = "it is shorter than its checkpoint says"; break; }
         bad |= write_all(fd, cmp, (size_t)r) != 0;
+        e = errno;
         last = cmp[r - 1];
         left -= r;
         copied += r;
     }
     close(in);
+    if (!bad && !why && last != '\n') why = "the checkpoint's length ends inside a row";
     char tmp[4200];
     join(tmp, sizeof tmp, o->dir, TMP_NAME);
-    if (bad || last != '\n' || rename(tmp, t->path) != 0) {
+    if (!bad && !why && rename(tmp, t->path) != 0) { bad = 1; e = errno; }
+    if (bad || why) {
         if (fd >= 0) close(fd);
         unlink(tmp);
-        errno = bad ? errno : EINVAL;
+        if (why && !o->why[0]) snprintf(o->why, sizeof o->why, "cannot continue from %.4200s: %s", src, why);
+        errno = e;
         table_error(t, "continue into");
         return LCE_EIO;
     }

@@ -413,6 +413,71 @@ START_TEST(split_run_with_a_table_in_the_way)
 }
 END_TEST
 
+/* A continued run's table (lce_out_resume): the earlier rows up to the checkpoint's
+ * length with the new run id, then appended rows; refused (EIO, nothing leaked) when the
+ * source names another run, is shorter than the checkpoint says, or does not end a row
+ * there; the earlier run's complete files stay until the new run commits. */
+START_TEST(continued_tables)
+{
+    char a[64], err[1024], path[512], line[256];
+    a_run(0, HIST, 10, 1, a, sizeof a);
+    snprintf(path, sizeof path, "%s/history.tsv", dir);
+    size_t n;
+    char *old = read_all(path, &n);
+    ck_assert_ptr_nonnull(old);
+    /* the length of the header and the first 4 rows */
+    long long keep = 0;
+    for (int lines = 0; lines < 6; keep++) lines += old[keep] == '\n';
+    static const struct { const char *id; long long bytes; int ok; } C[] = {
+        {NULL, 0, 1}, {"20990101T000000Z-000000", 0, 0}, {NULL, 1 << 20, 0}, {NULL, -1, 0}};
+    for (size_t k = 0; k < sizeof C / sizeof *C; k++) {
+        lce_out_resume res = {0, C[k].id ? C[k].id : a, 1, {"history"}, {C[k].bytes ? C[k].bytes : keep}};
+        if (C[k].bytes < 0) res.bytes[0] = keep - 3;   /* inside a row */
+        lce_out_opts oo = {1, NULL, &res};
+        lce_out *o = NULL;
+        ck_assert_msg(lce_out_open(&o, dir, &oo, err, sizeof err) == LCE_OK, "%s", err);
+        lce_table t;
+        int rc = lce_table_open(&t, o, "history", 3, COLS);
+        if (!C[k].ok) {
+            ck_assert_int_eq(rc, LCE_EIO);
+            ck_assert_ptr_nonnull(lce_out_error(o));
+            fprintf(stderr, "continued table refused: %s\n", lce_out_error(o));
+            lce_out_close(o);
+            ck_assert(!has("history.partial.tsv"));
+            continue;
+        }
+        ck_assert_int_eq(rc, LCE_OK);
+        lce_table_row(&t, (double[]){99, 1, 2});
+        ck_assert_int_eq(lce_table_close(&t), LCE_OK);
+        /* meanwhile the complete run is untouched */
+        size_t m;
+        char *now = read_all(path, &m);
+        ck_assert(m == n && !memcmp(now, old, n));
+        free(now);
+        ck_assert_int_eq(lce_out_finish(o, "status\tcomplete\n", 1, err, sizeof err), LCE_OK);
+        char id[64];
+        snprintf(id, sizeof id, "%s", lce_out_run_id(o));
+        lce_out_close(o);
+        FILE *f = fopen(path, "r");
+        ck_assert_ptr_nonnull(f);
+        int rows = 0;
+        char last[256] = "";
+        ck_assert_ptr_nonnull(fgets(line, sizeof line, f));
+        ck_assert_str_eq(line, "# t\ta\tb\n");
+        ck_assert_ptr_nonnull(fgets(line, sizeof line, f));
+        ck_assert(!strncmp(line + 9, id, strlen(id)));
+        while (fgets(line, sizeof line, f)) { rows++; snprintf(last, sizeof last, "%s", line); }
+        fclose(f);
+        ck_assert_int_eq(rows, 5);   /* 4 kept + 1 appended */
+        ck_assert_str_eq(last, "99\t1\t2\n");
+        free(old);
+        old = read_all(path, &n);
+        snprintf(a, sizeof a, "%s", id);
+    }
+    free(old);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("output");
@@ -429,6 +494,7 @@ int main(void)
     tcase_add_test(tc, failures_are_clean);
     tcase_add_test(tc, failed_commit_is_reported);
     tcase_add_test(tc, split_run_with_a_table_in_the_way);
+    tcase_add_test(tc, continued_tables);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
