@@ -256,7 +256,9 @@ static int cmd_keys(int argc, char **argv)
     return 0;
 }
 
-/* SIGINT, SIGHUP, SIGTERM end the run at the next step; a second one of them kills. */
+/* SIGINT, SIGHUP, SIGTERM end the run at the next step; a second one of them kills.
+ * Installed first thing, then unblocked: a parent that blocks them before exec (a sweep
+ * engine stopping a point that is just starting) has them delivered here, handled. */
 static void catch_signals(void)
 {
     static const int SIGS[] = {SIGINT, SIGHUP, SIGTERM};
@@ -267,6 +269,7 @@ static void catch_signals(void)
     sigemptyset(&sa.sa_mask);
     for (size_t i = 0; i < sizeof SIGS / sizeof *SIGS; i++) sigaddset(&sa.sa_mask, SIGS[i]);
     for (size_t i = 0; i < sizeof SIGS / sizeof *SIGS; i++) sigaction(SIGS[i], &sa, NULL);
+    sigprocmask(SIG_UNBLOCK, &sa.sa_mask, NULL);
 }
 
 /* The last line of a run, and its exit status. */
@@ -314,7 +317,6 @@ int run_split(int argc, char **argv, lce_split *s, const lce_params *p, const ch
     }
     const lce_warnings *w = lce_split_warnings(s);
     for (int i = 0; i < w->n; i++) msg("warning: %s", w->msg[i]);
-    catch_signals();
     int tty = isatty(STDERR_FILENO);
     rc = lce_split_run(s, out, &g_stop, tty ? progress : NULL, NULL);
     if (tty) fputs("\r\033[K", stderr);
@@ -367,6 +369,9 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "collect")) return cmd_collect(argc, argv);
     if (!strcmp(cmd, "sweep-task")) return cmd_sweep_task(argc, argv);
     int is_run = !strcmp(cmd, "run"), is_params = !strcmp(cmd, "params");
+    /* from the start: a signal before the time loop ends the run at its first step, with
+     * the partial files of a run interrupted there, instead of killing it unannounced */
+    if (is_run) catch_signals();
     if (is_run && argc >= 3 && !strcmp(argv[2], "--continue")) return cmd_continue(argc, argv);
     if (!is_run && !is_params) {
         msg("unknown command '%s' (try --help)", cmd);

@@ -359,6 +359,15 @@ static pid_t spawn(char *const *argv, int fd)
     if (in >= 0) dup2(in, 0);
     dup2(fd, 1);
     dup2(fd, 2);
+    /* blocked across exec: a SIGTERM for a point that is still starting waits until
+     * lcebeam has installed its handlers (main.c unblocks them), and then ends the run
+     * with its partial files instead of killing it before it wrote any */
+    sigset_t ss;
+    sigemptyset(&ss);
+    sigaddset(&ss, SIGTERM);
+    sigaddset(&ss, SIGINT);
+    sigaddset(&ss, SIGHUP);
+    sigprocmask(SIG_BLOCK, &ss, NULL);
     execv(argv[0], argv);
     _exit(127);
 }
