@@ -517,6 +517,8 @@ int lce_out_finish(lce_out *o, const char *summary, int complete, char *err, siz
 /* ---- tables ---------------------------------------------------------------------------- */
 
 #define ROW_MAX(ncol) ((size_t)(ncol) * 26 + 2)   /* "%.17g" is at most 24 bytes, + tab */
+#define LCE_TABLE_WRITE 4096                        /* bytes a flush writes at most (rows
+                                                     * longer than that go alone) */
 
 int lce_table_flush(lce_table *t)
 {
@@ -687,7 +689,10 @@ int lce_table_open(lce_table *t, lce_out *o, const char *name, int ncol, const c
 void lce_table_row(lce_table *t, const double *v)
 {
     if (!t->open) return;
-    if (t->used + ROW_MAX(t->ncol) > LCE_TABLE_BUF) lce_table_flush(t);
+    /* out in writes of at most a page or so: a write the kernel cuts short when the
+     * process is killed outright (SIGKILL: at a page boundary) then leaves at most the
+     * start of one row unterminated (docs/output.md) */
+    if (t->used + ROW_MAX(t->ncol) > LCE_TABLE_WRITE) lce_table_flush(t);
     char *b = t->buf + t->used;
     size_t k = 0;
     for (int c = 0; c < t->ncol; c++)

@@ -47,14 +47,29 @@ static char *stderr_of(const char *tag, size_t *n)
 /* Check a table: line 1 "# a\tb..." with ncol names, line 2 "# run_id\t<id>" (into id,
  * may be NULL), then rows of ncol numbers, each ending in '\n'.  Returns the number of
  * rows; t of the first and last row. */
-static int check_table_id(const char *dir, const char *name, int ncol, double *t_first, double *t_last,
-                          char *id, size_t idlen)
+/* killed: a process killed outright (SIGKILL) may leave the write it was in cut short by
+ * the kernel: an unterminated last line (docs/output.md), which a reader does not take
+ * as a row.  It must then be the start of a row (number characters and tabs), and is
+ * left out; every terminated line must still be a whole row. */
+static int check_table_x(const char *dir, const char *name, int ncol, double *t_first, double *t_last,
+                         char *id, size_t idlen, int killed)
 {
     char path[PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/%s", dir, name);
     size_t n;
     char *buf = read_all(path, &n);
     ck_assert_msg(buf != NULL, "no %s", path);
+    if (killed && n > 0 && buf[n - 1] != '\n') {
+        size_t cut = n;
+        while (cut > 0 && buf[cut - 1] != '\n') cut--;
+        for (size_t i = cut; i < n; i++)
+            ck_assert_msg(strchr("0123456789.eE+-natif\t", buf[i]) != NULL, "%s: torn tail holds 0x%02x", name,
+                          (unsigned char)buf[i]);
+        fprintf(stderr, "%s: the killed write left an unterminated last line of %zu bytes (not a row)\n", name,
+                n - cut);
+        buf[cut] = '\0';
+        n = cut;
+    }
     ck_assert_msg(n > 0 && buf[n - 1] == '\n', "%s: empty or last row incomplete", name);
     ck_assert_msg(strncmp(buf, "# ", 2) == 0, "%s: no header", name);
     char *l2 = strchr(buf, '\n') + 1;
@@ -84,6 +99,12 @@ static int check_table_id(const char *dir, const char *name, int ncol, double *t
     }
     free(buf);
     return rows;
+}
+
+static int check_table_id(const char *dir, const char *name, int ncol, double *t_first, double *t_last,
+                          char *id, size_t idlen)
+{
+    return check_table_x(dir, name, ncol, t_first, t_last, id, idlen, 0);
 }
 
 static int check_table(const char *dir, const char *name, int ncol, double *t_first, double *t_last)
@@ -382,7 +403,7 @@ START_TEST(killed_rerun_keeps_the_complete_run)
     double tf, tl;
     char id_old[64], id_new[64];
     summary_value(dir, "summary.tsv", "run_id", id_old, sizeof id_old);
-    int rows = check_table_id(dir, "history.partial.tsv", HIST_NCOL, &tf, &tl, id_new, sizeof id_new);
+    int rows = check_table_x(dir, "history.partial.tsv", HIST_NCOL, &tf, &tl, id_new, sizeof id_new, 1);
     fprintf(stderr, "SIGKILL after %.3f s: %d whole partial rows to t = %g; complete run %s kept, killed run %s\n",
             delay, rows, tl, id_old, id_new);
     ck_assert_str_ne(id_old, id_new);
