@@ -600,7 +600,8 @@ START_TEST(test_energy_large_release)
                    "%.2e, max tip |r|/L = %.4f\n", g ? "graded" : "uniform", spp[k], rel,
                    o.tip_max);
             ck_assert_double_le(o.tip_max, 1.0 + 1e-6);
-            ck_assert_double_le(rel, k ? 1e-4 : 1e-3);
+            /* the scheme conserves energy to the Newton tolerance (measured 1.1e-11 .. 1.4e-10) */
+            ck_assert_double_le(rel, 5e-10);
         }
     }
 }
@@ -782,12 +783,165 @@ START_TEST(test_gravity)
         double rel = -r->y[NS] / want - 1.0;
         printf("gravity (%s): tip deflection / (q L^4/8EI) - 1 = %.3e\n",
                g ? "graded" : "uniform", rel);
-        ck_assert_double_le(fabs(rel), 2e-3);
+        /* the linear-theta element is exact for this load (cubic-free): measured -1.25e-10,
+         * the geometric nonlinearity of q L^3/(EI) = 1e-4 */
+        ck_assert_double_le(fabs(rel), 5e-10);
         /* clamp reaction carries the weight */
         ck_assert_double_le(fabs(r->fy[0] + p.rho * A * p.gravity * (p.L - S[1] / 2)),
                             1e-9 * p.rho * A * p.gravity * p.L);
         lce_rod_free(r);
     }
+}
+END_TEST
+
+/* ---- gravity, large deflection: the force terms of the rotation equation --------------- */
+
+/* The elastica of a cantilever under its own weight q = rho A g (the independent answer):
+ *   theta' = M/EI,  M' = lambda q (L - S) cos(theta)    (eq. 9 with f = -q (L - S) e2)
+ *   r' = lambda t(theta),  lambda = 1 + N/EA,  N = f.t = -q (L - S) sin(theta)
+ * theta(0) = 0, M(L) = 0: shooting on M(0) with RK4 (n steps), secant iteration.  Tip. */
+static void elastica_rhs(double S, const double *y, double *dy, double L, double q, double EI,
+                         double EA)
+{
+    double lam = 1.0 - q * (L - S) * sin(y[0]) / EA;
+    dy[0] = y[1] / EI;
+    dy[1] = lam * q * (L - S) * cos(y[0]);
+    dy[2] = lam * cos(y[0]);
+    dy[3] = lam * sin(y[0]);
+}
+
+static double elastica_shoot(double M0, double L, double q, double EI, double EA, int n, double *tip)
+{
+    double y[4] = {0.0, M0, 0.0, 0.0}, h = L / n;
+    for (int i = 0; i < n; i++) {
+        double S = i * h, k1[4], k2[4], k3[4], k4[4], t[4];
+        elastica_rhs(S, y, k1, L, q, EI, EA);
+        for (int c = 0; c < 4; c++) t[c] = y[c] + 0.5 * h * k1[c];
+        elastica_rhs(S + 0.5 * h, t, k2, L, q, EI, EA);
+        for (int c = 0; c < 4; c++) t[c] = y[c] + 0.5 * h * k2[c];
+        elastica_rhs(S + 0.5 * h, t, k3, L, q, EI, EA);
+        for (int c = 0; c < 4; c++) t[c] = y[c] + h * k3[c];
+        elastica_rhs(S + h, t, k4, L, q, EI, EA);
+        for (int c = 0; c < 4; c++) y[c] += h / 6 * (k1[c] + 2 * k2[c] + 2 * k3[c] + k4[c]);
+    }
+    tip[0] = y[2];
+    tip[1] = y[3];
+    return y[1];                 /* M(L): zero at the solution */
+}
+
+static void elastica_tip(double L, double q, double EI, double EA, double *tip)
+{
+    double a = -0.5 * q * L * L, b = -0.4 * q * L * L;   /* M(0) = -q L^2/2 when straight */
+    double fa = elastica_shoot(a, L, q, EI, EA, 4000, tip), fb = elastica_shoot(b, L, q, EI, EA, 4000, tip);
+    for (int it = 0; it < 60 && fabs(fb) > 1e-15 * q * L * L; it++) {
+        double c = b - fb * (b - a) / (fb - fa);
+        a = b; fa = fb;
+        b = c; fb = elastica_shoot(b, L, q, EI, EA, 4000, tip);
+    }
+    elastica_shoot(b, L, q, EI, EA, 4000, tip);
+}
+
+START_TEST(test_gravity_large_deflection)
+{
+    /* q L^3/(EI) = 3: the tip sinks by ~0.3 L and turns by ~0.4 rad, so the force term
+     * lambda (t x f).e3 of the rotation rows carries the answer (the closed-form and the
+     * small-deflection tests have f = 0 or a linear response).  Newton on n_s = 10, 20, 40
+     * against the elastica: second order (measured 2.00), and the error at n_s = 40. */
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 0);
+    const double A = lce_area(&p), EI = p.E * lce_inertia(&p), EA = p.E * A;
+    p.gravity = 3.0 * EI / (p.rho * A * pow(p.L, 3));
+    double ex[2];
+    elastica_tip(p.L, p.rho * A * p.gravity, EI, EA, ex);
+    double S[81], eb[80] = {0}, ks[80] = {0}, err[3];
+    for (int k = 0; k < 3; k++) {
+        int n = 10 << k;
+        make_mesh(S, n, p.L, 1.0);
+        lce_rod *r = lce_rod_alloc(&p, S, n, NULL);
+        ck_assert_ptr_nonnull(r);
+        ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+        err[k] = hypot(r->x[n] - ex[0], r->y[n] - ex[1]) / p.L;
+        lce_rod_free(r);
+    }
+    double o1 = log2(err[0] / err[1]), o2 = log2(err[1] / err[2]);
+    printf("gravity q L^3/EI = 3: elastica tip (%.6f, %.6f) L; Newton tip error %.3e %.3e %.3e L "
+           "(n_s = 10, 20, 40), orders %.3f %.3f\n", ex[0] / p.L, ex[1] / p.L, err[0], err[1],
+           err[2], o1, o2);
+    ck_assert_double_lt(ex[1], -0.2 * p.L);
+    ck_assert_double_ge(o1, 1.9);
+    ck_assert_double_ge(o2, 1.9);
+    ck_assert_double_le(o1, 2.1);
+    ck_assert_double_le(o2, 2.1);
+    ck_assert_double_le(err[2], 1.3e-5);   /* measured 1.10e-5 */
+}
+END_TEST
+
+/* ---- damping -------------------------------------------------------------------------- */
+
+START_TEST(test_damping_energy_and_decay_rate)
+{
+    /* damping = c [1/s]: force -c rho A v per length on the translations.  Independent
+     * answers: (1) each step removes exactly the work of that force on the step's mean
+     * velocity, dt c int rho A |v_mid|^2 dS with v linear on the elements (what the
+     * consistent mass integrates): the energy-conserving step makes it exact up to the
+     * Newton tolerance; (2) a mass-proportionally damped mode decays as e^{-c t/2}
+     * (rotary inertia, undamped, is (h/L)^2 small): the first mode, excited by the smooth
+     * forcing of run_mode1 over [0, T1] and then free for 30 periods, least squares of
+     * ln|y_tip| at its peaks, against c/2 with the trapezoidal rule's own factor
+     * 1/(1 + (w dt/2)^2). */
+    double S[NS + 1], eb[NS] = {0}, ks[NS];
+    lce_params p;
+    base_params(&p, LCE_BC_CLAMPED_FREE, 1);
+    p.damping = 3.0;
+    const double T1 = 2 * PI / omega1(&p), dt = T1 / 100, rA = p.rho * lce_area(&p);
+    const double K = 1e-3 / p.L;
+    make_mesh(S, NS, p.L, GRADE);
+    lce_rod *r = lce_rod_alloc(&p, S, NS, NULL);
+    ck_assert_ptr_nonnull(r);
+    double x0[NS + 1], y0[NS + 1], E0 = r->E_kin + r->E_el, worst = 0.0, Dmax = 0.0;
+    double sk = 0, st = 0, skk = 0, skt = 0, yp = 0, ypp = 0;
+    int np = 0;
+    for (int k = 1; k <= 3200; k++) {
+        double t = k * dt, wgt = t < T1 ? pow(sin(PI * t / T1), 2) : 0.0;
+        for (int e = 0; e < NS; e++) ks[e] = K * wgt * kappa_mode1(0.5 * (S[e] + S[e + 1]) / p.L);
+        memcpy(x0, r->x, sizeof x0);
+        memcpy(y0, r->y, sizeof y0);
+        ck_assert_int_eq(lce_rod_step(r, dt, eb, ks), LCE_OK);
+        lce_rod_accept(r);
+        double E1 = r->E_kin + r->E_el;
+        if (t > T1 + dt) {   /* free: the energy balance holds with fixed inputs */
+            double D = 0.0;   /* dt c int rho A |v_mid|^2 dS, v_mid = (r_{n+1} - r_n)/dt */
+            for (int e = 0; e < NS; e++) {
+                double ax = (r->x[e] - x0[e]) / dt, ay = (r->y[e] - y0[e]) / dt;
+                double bx = (r->x[e + 1] - x0[e + 1]) / dt, by = (r->y[e + 1] - y0[e + 1]) / dt;
+                D += rA * (S[e + 1] - S[e]) * (ax * ax + ay * ay + ax * bx + ay * by + bx * bx + by * by) / 3.0;
+            }
+            D *= dt * p.damping;
+            worst = fmax(worst, fabs(E1 - E0 + D));
+            Dmax = fmax(Dmax, D);
+        }
+        E0 = E1;
+        double y = r->y[NS];   /* a peak of |y| at the previous step: parabola through 3 */
+        if (t > 2 * T1 && fabs(yp) >= fabs(ypp) && fabs(yp) > fabs(y)) {
+            double den = ypp - 2 * yp + y, off = den != 0 ? 0.5 * (ypp - y) / den : 0.0;
+            double tpk = (k - 1 + off) * dt, apk = fabs(yp - 0.25 * (ypp - y) * off);
+            sk += tpk; st += log(apk); skk += tpk * tpk; skt += tpk * log(apk);
+            np++;
+        }
+        ypp = yp;
+        yp = y;
+    }
+    lce_rod_free(r);
+    double rate = -(np * skt - sk * st) / (np * skk - sk * sk);
+    double w = omega1(&p), want = 0.5 * p.damping / (1.0 + 0.25 * w * w * dt * dt);
+    printf("damping c = %g /s: energy per step vs dt c int rho A |v|^2: worst %.2e of the "
+           "largest decrement %.2e J; first-mode decay rate %.6f /s over %d peaks, c/2 with the "
+           "trapezoidal factor %.6f (rel. %.2e)\n", p.damping, worst / Dmax, Dmax, rate, np,
+           want, rate / want - 1.0);
+    fflush(stdout);
+    ck_assert_int_ge(np, 55);
+    ck_assert_double_le(worst, 5e-8 * Dmax);      /* measured 1.0e-8 */
+    ck_assert_double_le(fabs(rate / want - 1.0), 1e-5);   /* measured 1.5e-6 */
 }
 END_TEST
 
@@ -817,11 +971,14 @@ START_TEST(test_failures_and_reject)
     ck_assert_double_ne(r->y[NS], y0);
     lce_rod_reject(r);
     ck_assert_double_eq(r->y[NS], y0);
-    /* stretch that turns the beam inside out: no equilibrium exists -> LCE_ENEWTON */
+    /* a spontaneous contraction past -100 % (eps_bar = -1.5): the closed form still solves
+     * the discrete equations, the arc scaled by the stretch 1 + eps_bar = -0.5 (the beam
+     * turned inside out -- unphysical, and not refused by the rod: eq. (1) keeps
+     * |eps_p| < 1 for C_ch, C_th in range) */
     fill(ks, NS, 1.0 / p.L);
     fill(eb, NS, -1.5);
-    int rc = lce_rod_step(r, 0.0, eb, ks);
-    ck_assert_msg(rc == LCE_ENEWTON || rc == LCE_OK, "rc %d", rc);
+    ck_assert_int_eq(lce_rod_step(r, 0.0, eb, ks), LCE_OK);
+    ck_assert_double_le(hypot(r->x[NS] + 0.5 * p.L * sin(1.0), r->y[NS] + 0.5 * p.L * (1 - cos(1.0))) / p.L, 1e-12);
     lce_rod_free(r);
 }
 END_TEST
@@ -841,6 +998,8 @@ static Suite *rod_suite(void)
     tcase_add_test(tc, test_jacobian_fd);
     tcase_add_test(tc, test_newton_quadratic);
     tcase_add_test(tc, test_gravity);
+    tcase_add_test(tc, test_gravity_large_deflection);
+    tcase_add_test(tc, test_damping_energy_and_decay_rate);
     tcase_add_test(tc, test_failures_and_reject);
     tcase_add_test(tc, test_cantilever_frequency);
     tcase_add_test(tc, test_energy_large_release);
