@@ -224,18 +224,28 @@ START_TEST(test_decay_steady)
         lce_params p = base(n_z);
         p.decay = 1;
         p.tau = 10.0;                                   /* Gamma J0 tau = 4 */
+        p.U_minus_Delta = 3e7;                          /* indirect heating 0.24 of direct */
         light_t L = {J0, 0.0, 0.0, 1};
         lce_photo *ph = run(&p, &L, 2000.0, 400);
-        double gt = p.Gamma * p.tau, dz = p.h / n_z, e = 0.0;
+        double gt = p.Gamma * p.tau, dz = p.h / n_z, e = 0.0, eH = 0.0;
         for (int j = 0; j < n_z; j++) {
             /* locally n_c = Gamma J/(Gamma J + 1/tau), J the layer's own intensity */
             double gj = p.Gamma * ph->J[j];
             ck_assert_double_eq_tol(ph->nc[j], gj / (gj + 1.0 / p.tau), 1e-12);
+            /* the steady heat balance of eq. (4): every photon absorbed makes a cis that
+             * relaxes back, n_c/tau = Gamma n_t J, so the indirect heating (U - Delta)
+             * n_c/tau is (U - Delta) Gamma n_t J and H = (zeta + (U - Delta) Gamma) n_t J,
+             * with <n_t J> = (1 - n_c) J in a layer of uniform n_c; also at the step's end */
+            double want = (p.zeta + p.U_minus_Delta * p.Gamma) * (1.0 - ph->nc[j]) * ph->J[j];
+            eH = fmax(eH, fmax(fabs(ph->H[j] - want), fabs(ph->H1[j] - want)) / want);
             double x1 = (p.h - (j + 1) * dz) / p.d, x2 = (p.h - j * dz) / p.d;
             double ex = gt * p.d * (steady_J(J0, gt, x1) - steady_J(J0, gt, x2)) / dz;
             e = fmax(e, fabs(ph->nc[j] - ex));
         }
         ck_assert_msg(e <= 1e-12, "n_z = %d: steady error %g", n_z, e);
+        if (r == 3) fprintf(stderr, "decay steady state, n_z = %d: n_c %.2e, heat source vs "
+                            "(zeta + (U - Delta) Gamma) n_t J %.2e (relative)\n", n_z, e, eH);
+        ck_assert_msg(eH <= 1e-12, "n_z = %d: steady heat source error %g", n_z, eH);
         ck_assert(ph->nc[n_z - 1] > 0.7 && ph->nc[0] < ph->nc[n_z - 1]);
         lce_photo_free(ph);
     }
@@ -260,15 +270,21 @@ START_TEST(test_decay_order_dt)
             e[r] = eH[r] = 0.0;
             for (int j = 0; j < 16; j++) {
                 e[r] = fmax(e[r], fabs(ph->nc[j] - ref->nc[j]));
-                eH[r] = fmax(eH[r], fabs(ph->H[j] - ref->H[j]) / (p.zeta * L.Jbar));
+                /* the source at t_end (H1): H itself is the mean over the last step, whose
+                 * window differs with dt */
+                eH[r] = fmax(eH[r], fabs(ph->H1[j] - ref->H1[j]) / (p.zeta * L.Jbar));
             }
             lce_photo_free(ph);
         }
-        fprintf(stderr, "decay on, phase %g: n_c err dt = 0.2/2^r: %.3g %.3g %.3g %.3g\n",
-                phase[c], e[0], e[1], e[2], e[3]);
-        for (int r = 0; r < 3; r++)
+        fprintf(stderr, "decay on, phase %g: n_c err dt = 0.2/2^r: %.3g %.3g %.3g %.3g; heat source "
+                "(of zeta J) %.3g %.3g %.3g %.3g\n", phase[c], e[0], e[1], e[2], e[3], eH[0], eH[1],
+                eH[2], eH[3]);
+        for (int r = 0; r < 3; r++) {
             ck_assert_msg(order(e[r], e[r + 1]) >= 1.9, "decay dt order %.3f (%g %g)",
                           order(e[r], e[r + 1]), e[r], e[r + 1]);
+            ck_assert_msg(order(eH[r], eH[r + 1]) >= 1.9, "decay heat source dt order %.3f (%g %g)",
+                          order(eH[r], eH[r + 1]), eH[r], eH[r + 1]);
+        }
         ck_assert_msg(e[2] <= 1e-4, "dt = 0.05: n_c error %g", e[2]);
         lce_photo_free(ref);
     }
