@@ -401,9 +401,12 @@ START_TEST(defaults_are_converged_photostress)
     run_defaults("photostress", 0, NULL, &H0);
     run_defaults("photostress", 1, NULL, &H1);
     ck_assert_int_eq(H0.n, H1.n);
+    /* the history's stress column at t_end: tension, E C_ch (lit_to - lit_from) = 120 kPa
+     * to the bleaching left (an independent answer, and the sign of the column) */
     double sat = H1.stress[H1.n - 1], m = 0.0;
-    for (int i = 0; i < H0.n; i++) m = fmax(m, fabs(H0.stress[i] - H1.stress[i]) / sat);
-    double es = fabs(H0.stress[H0.n - 1] - sat) / sat;
+    ck_assert_msg(fabs(sat / 1.2e5 - 1.0) <= 1e-3, "saturation stress %.6g Pa", sat);
+    for (int i = 0; i < H0.n; i++) m = fmax(m, fabs(H0.stress[i] - H1.stress[i]) / fabs(sat));
+    double es = fabs(H0.stress[H0.n - 1] - sat) / fabs(sat);
     fprintf(stderr, "photostress defaults vs refined once: history %.3e, saturation %.3e of saturation\n", m, es);
     ck_assert_double_lt(m, 1e-3);
     ck_assert_double_lt(es, 1e-4);
