@@ -11,48 +11,9 @@
 #include "split.h"
 #include "util_scene.h"
 
-#define MAXROWS 4096
-#define MAXCOLS 32
+typedef table_t hist_t;
 
-typedef struct {
-    int n, nc;
-    char name[MAXCOLS][32];
-    double v[MAXROWS][MAXCOLS];
-} hist_t;
-
-static int col(const hist_t *h, const char *name)
-{
-    for (int c = 0; c < h->nc; c++)
-        if (!strcmp(h->name[c], name)) return c;
-    ck_abort_msg("no column %s", name);
-    return -1;
-}
-
-static void read_hist(const char *dir, hist_t *h)
-{
-    char path[512], line[8192];
-    snprintf(path, sizeof path, "%s/history.tsv", dir);
-    FILE *f = fopen(path, "r");
-    ck_assert_ptr_nonnull(f);
-    h->n = h->nc = 0;
-    while (fgets(line, sizeof line, f)) {
-        char *save = NULL, *tok;
-        if (line[0] == '#') {   /* line 1: the column names; line 2: the run id */
-            if (h->nc == 0)
-                for (tok = strtok_r(line + 2, "\t\n", &save); tok && h->nc < MAXCOLS;
-                     tok = strtok_r(NULL, "\t\n", &save))
-                    snprintf(h->name[h->nc++], sizeof h->name[0], "%s", tok);
-            continue;
-        }
-        ck_assert_int_lt(h->n, MAXROWS);
-        int c = 0;
-        for (tok = strtok_r(line, "\t\n", &save); tok && c < h->nc; tok = strtok_r(NULL, "\t\n", &save))
-            h->v[h->n][c++] = strtod(tok, NULL);
-        ck_assert_int_eq(c, h->nc);
-        h->n++;
-    }
-    fclose(f);
-}
+static int col(const hist_t *h, const char *name) { return table_col(h, name); }
 
 /* Run data/SCENE.scene with the settings (NULL-terminated) into a scratch directory;
  * its history into h. */
@@ -65,7 +26,7 @@ static void run_hist(const char *scene, const char *const *sets, hist_t *h, lce_
     ck_assert_ptr_nonnull(s);
     mk_tmp();
     ck_assert_int_eq(run_into(s, tmpdir, NULL), LCE_OK);
-    read_hist(tmpdir, h);
+    read_table(tmpdir, "history", h);
     rm_tmp();
     if (keep) *keep = s;
     else lce_split_free(s);

@@ -165,3 +165,37 @@ int bin_wait(pid_t pid)
     ck_assert_int_eq(waitpid(pid, &ws, 0), pid);
     return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
 }
+
+void read_table(const char *dir, const char *name, table_t *t)
+{
+    char path[512], line[8192];
+    snprintf(path, sizeof path, "%s/%s.tsv", dir, name);
+    FILE *f = fopen(path, "r");
+    ck_assert_msg(f != NULL, "cannot open %s", path);
+    t->n = t->nc = 0;
+    while (fgets(line, sizeof line, f)) {
+        char *save = NULL, *tok;
+        if (line[0] == '#') {   /* line 1: the column names; line 2: the run id */
+            if (t->nc == 0)
+                for (tok = strtok_r(line + 2, "\t\n", &save); tok && t->nc < TAB_COLS;
+                     tok = strtok_r(NULL, "\t\n", &save))
+                    snprintf(t->name[t->nc++], sizeof t->name[0], "%s", tok);
+            continue;
+        }
+        ck_assert_int_lt(t->n, TAB_ROWS);
+        int c = 0;
+        for (tok = strtok_r(line, "\t\n", &save); tok && c < t->nc; tok = strtok_r(NULL, "\t\n", &save))
+            t->v[t->n][c++] = strtod(tok, NULL);
+        ck_assert_int_eq(c, t->nc);
+        t->n++;
+    }
+    fclose(f);
+}
+
+int table_col(const table_t *t, const char *name)
+{
+    for (int c = 0; c < t->nc; c++)
+        if (!strcmp(t->name[c], name)) return c;
+    ck_abort_msg("no column %s", name);
+    return -1;
+}

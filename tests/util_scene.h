@@ -37,6 +37,19 @@ int exists(const char *dir, const char *name);
 /* The whole file, NUL-terminated (malloc'ed, *n bytes), or NULL if it cannot be opened. */
 char *read_all(const char *path, size_t *n);
 
+/* An output table DIR/NAME.tsv in memory (first line "# " + names, other '#' lines
+ * skipped, then rows). */
+#define TAB_ROWS 4096
+#define TAB_COLS 32
+typedef struct {
+    int n, nc;
+    char name[TAB_COLS][32];
+    double v[TAB_ROWS][TAB_COLS];
+} table_t;
+void read_table(const char *dir, const char *name, table_t *t);
+/* Column index of `name` (asserts it exists). */
+int table_col(const table_t *t, const char *name);
+
 /* Fixture of a binary-level suite: the program under test, $LCE_BIN (default
  * bin/lcebeam, built with make if missing), as an absolute path into bin[PATH_MAX] (runs
  * may chdir); the repository root (the cwd of the suite) into root[PATH_MAX]; a fresh
