@@ -1,6 +1,7 @@
 # lcebeam -- build, run, test, benchmark, plot.
 #   make run CASE=bend [ARGS='--set k=v ...']   run data/CASE.scene into out/CASE[-HASH]/
 #   make test                                    build and run every Check suite
+#   make mutants                                 plant each bug of tests/mutants.txt, fail if one survives
 #   make asan test                               the same under ASan + UBSan
 #   make regress-full                            full scenes' outputs bit-identical to the record
 #   make plot RUN=DIR                            the figures of one run, into DIR
@@ -43,7 +44,7 @@ CASE    ?= bend
 ARGS    ?=
 VERSION := $(shell cat VERSION)
 
-.PHONY: all deps deps-plots deps-sweep run test asan bench plots plot docs dist fuzz clean regress-full regress-update FORCE
+.PHONY: all deps deps-plots deps-sweep run test asan bench plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
 all: $(BIN)
 
 # Install what a fresh Debian lacks: .ci/deps.sh asks dpkg-query for each package and,
@@ -109,6 +110,8 @@ run: $(BIN)
 # test_output (every failure path of the writers) again under valgrind, when installed
 # (not under ASan, whose runtime valgrind cannot host).
 VALGRIND = $(if $(SAN),,$(shell command -v valgrind 2>/dev/null))
+tests: $(BIN) $(TESTBIN)
+
 test: $(BIN) $(TESTBIN) | deps-sweep
 	@LCE_BIN=$(BIN) ./tests/run.sh $(TESTBIN)
 	@if [ -n "$(VALGRIND)" ]; then \
@@ -116,6 +119,11 @@ test: $(BIN) $(TESTBIN) | deps-sweep
 	    $(BUILD)/tests/test_output >$(BUILD)/tests/test_output.valgrind 2>&1 \
 	  && echo "valgrind: test_output clean" \
 	  || { cat $(BUILD)/tests/test_output.valgrind; echo "valgrind: test_output FAILED"; exit 1; }; fi
+
+# Plant each bug of tests/mutants.txt in a scratch copy and run the suites (tests/mutants.sh):
+# fails if any survives.  MUTANTS='name ...' runs only those.
+mutants:
+	@./tests/mutants.sh -j 2 $(MUTANTS)
 
 asan: $(BIN) $(TESTBIN)
 
