@@ -42,7 +42,7 @@ static void prescribe(lce_split *s, const profile_t *q)
         for (int j = 0; j < nz; j++) {
             double z = -0.5 * p->h + (j + 0.5) * dz;
             s->ph->nc0[i * nz + j] = pa(q, x) + pb(q, x) * z;
-            if (s->ht) s->ht->T0[i * nz + j] = s->ht->T[i * nz + j] = p->T_0 + pc(q, x) + q->d * z;
+            if (s->ht) s->ht->T_n[i * nz + j] = s->ht->T[i * nz + j] = p->T_0 + pc(q, x) + q->d * z;
         }
     }
 }
