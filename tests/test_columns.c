@@ -245,6 +245,7 @@ START_TEST(history_energies_of_a_released_arc_under_gravity)
     ck_assert_double_gt(H("E_kin"), 0.1 * fabs(E0));
     ck_assert_double_le(fabs(H("E_kin") - ek), 1e-14 * H("E_kin"));              /* measured 1e-16 */
     ck_assert_double_le(fabs(H("E_tot") - H("E_kin") - H("E_el") - eg), 1e-14 * fabs(eg));
+    ck_assert_double_le(fabs(H("E_grav") - eg), 1e-14 * fabs(eg));
     ck_assert_double_le(fabs(H("E_tot") - E0), 1e-12 * fabs(E0));                 /* 2e-14 */
     lce_split_free(s);
 }
