@@ -88,7 +88,12 @@ void lce_heat_accept(lce_heat *ht);
  * jump, the cached factorizations and the counters.  Pointers into ht. */
 void lce_heat_state(lce_heat *ht, lce_state *st);
 
-/* Warnings (lce_warn.h): heat_model = lumped forced where the two-scale bound fails. */
+/* The thermal curvature's expected n_z error on a free tip, in units of L (heat.c: a
+ * measured model); 0 with effects = chemical. */
+double lce_heat_nz_tip_error(const lce_params *p, int n_z);
+
+/* Warnings (lce_warn.h): n_z coarse for the thermal curvature; heat_model = lumped forced
+ * where the two-scale bound fails. */
 void lce_heat_warnings(const lce_heat *ht, lce_warnings *w);
 
 /* The model in force, for summary.tsv ("crank-nicolson", "two-scale", "two-scale +

@@ -67,4 +67,13 @@ void lce_photo_state(lce_photo *ph, lce_state *st);
 void lce_photo_strain(const lce_params *p, int n_cs, int n_z, const double *nc,
                       const double *T, double *eps_bar, double *kappa_s);
 
+/* The n_z error model of the spontaneous curvature (photochem.c; measured by
+ * tests/nz_error.sh): the expected largest relative error over a run for n_z layers of
+ * optical thickness (h/d)/n_z, and the smallest n_z >= 4 whose error stays below `target`
+ * with a factor 2 to spare.  Warnings (lce_warn.h) where n_z is coarser than that for the
+ * target 1e-4 (effects = thermal: none here; heat.c has the thermal part). */
+double lce_photo_nz_error(const lce_params *p, int n_z);
+int lce_photo_nz_needed(const lce_params *p, double target);
+void lce_photo_warnings(const lce_params *p, lce_warnings *w);
+
 #endif

@@ -319,9 +319,48 @@ int lce_heat_describe(const lce_heat *ht, char *buf, size_t len)
                     ht->n_acc_qs, QS_SETTLE, ht->n_acc_cn);
 }
 
+/* The thermal spontaneous curvature's n_z error.  The finite volumes are second order for
+ * a source that varies within a layer: measured (tests/nz_error.sh, bend with effects =
+ * thermal, h = 10..200 um, n_z = 4..48) 0.83 (1 + 0.15 dz/d)/n_z^2 of its largest value,
+ * every point within 25 %.  Its scale is the quasi-steady curvature at n_c = 0 under J with
+ * insulated faces (Bi << 1), kappa_th0 = 12 C_th/(k_a h^3) |int w H dz|, w = z^3/6 - h^2 z/8
+ * (w' = 0 at the faces), H = zeta J e^{-(h/2 - z)/d}: 0.052 /m for bend, 0.29 /m at
+ * h = 200 um.  A free tip moves by kappa L^2/2, so the n_z error is ~e kappa_th0 L/2 of L. */
+static double thermal_kappa0(const lce_params *p)
+{
+    const int n = 64;                      /* Simpson: the integrand is smooth */
+    const double h = p->h, dz = h / n;
+    double s = 0.0;
+    for (int i = 0; i <= n; i++) {
+        double z = -0.5 * h + i * dz, wz = z * z * z / 6.0 - h * h * z / 8.0;
+        double f = wz * p->zeta * p->J * exp((z - 0.5 * h) / p->d);
+        s += f * (i == 0 || i == n ? 1.0 : (i % 2) ? 4.0 : 2.0);
+    }
+    return 12.0 * p->C_th / (p->k_a * h * h * h) * fabs(s * dz / 3.0);
+}
+
+double lce_heat_nz_tip_error(const lce_params *p, int n_z)
+{
+    if (p->effects == LCE_FX_CHEMICAL) return 0.0;
+    const double e = 0.83 * (1.0 + 0.15 * p->h / (p->d * n_z)) / ((double)n_z * n_z);
+    return e * thermal_kappa0(p) * 0.5 * p->L;
+}
+
 void lce_heat_warnings(const lce_heat *ht, lce_warnings *w)
 {
     const lce_params *p = ht->p;
+    const double et = lce_heat_nz_tip_error(p, p->n_z);
+    if (p->n_z == 1 && p->effects == LCE_FX_THERMAL)
+        lce_warn_add(w, "n_z = 1: one layer has no through-thickness gradient, so no thermal "
+                        "spontaneous curvature at all; set n_z >= 4");
+    else if (p->n_z > 1 && et > 1e-4) {
+        int need = p->n_z;
+        while (need < 10000 && 2.0 * lce_heat_nz_tip_error(p, need) > 1e-4) need++;
+        lce_warn_add(w, "n_z = %d is coarse for the thermal spontaneous curvature (up to %.2g 1/m): "
+                        "it converges at second order, expect up to ~%.0e of it, ~%.0e L on a free "
+                        "tip; set n_z >= %d", p->n_z, thermal_kappa0(p),
+                     0.83 * (1.0 + 0.15 * p->h / (p->d * p->n_z)) / ((double)p->n_z * p->n_z), et, need);
+    }
     if (p->heat_model != LCE_HEAT_LUMPED) return;
     if (ht->lag > QS_LAG_MAX)
         lce_warn_add(w, "heat_model = lumped: the quasi-steady profile lags the source by t_diff "

@@ -379,3 +379,46 @@ void lce_photo_state(lce_photo *ph, lce_state *st)
     LCE_STATE_D(st, "photo.m", ph->m, n);
     LCE_STATE_D(st, "photo.mtag0", ph->mtag0, n);
 }
+
+/* ---- the n_z error model (tests/nz_error.sh; docs/accuracy.md) -----------------------
+ * Measured on bend (effects both and chemical; h = 10..200 um, h/d = 1.25..25; n_z = 4..24;
+ * relative errors 1e-5..4e-2 of the probe's largest spontaneous curvature against n_z = 96):
+ *   e = 9.1e-3 (h/d)^2.55 n_z^-4.38,
+ * every measured point above 1e-5 within a factor 2.5 of it (below, the thermal part's
+ * second order takes over: heat.c) -- the bleaching front, a logistic of width
+ * d, is what the layers must resolve; Gregory's rule is exact up to quartics, so the error
+ * falls fast once dz/d < 1.  n_z < 4 leaves the rule without its end corrections:
+ * 1.4e-3 at n_z = 3 and 3.2e-3 at n_z = 2 already for h/d = 1.25. */
+#define NZ_C 9.1e-3
+#define NZ_ALPHA 2.55
+#define NZ_BETA 4.38
+#define NZ_TARGET 1e-4
+
+double lce_photo_nz_error(const lce_params *p, int n_z)
+{
+    return NZ_C * pow(p->h / p->d, NZ_ALPHA) * pow((double)n_z, -NZ_BETA);
+}
+
+int lce_photo_nz_needed(const lce_params *p, double target)
+{
+    double n = pow(2.0 * NZ_C * pow(p->h / p->d, NZ_ALPHA) / target, 1.0 / NZ_BETA);
+    return n <= 4.0 ? 4 : n >= 1e4 ? 10000 : (int)ceil(n);
+}
+
+void lce_photo_warnings(const lce_params *p, lce_warnings *w)
+{
+    if (p->effects == LCE_FX_THERMAL) return;   /* n_c does not enter eq. (1) */
+    const int need = lce_photo_nz_needed(p, NZ_TARGET), nz = p->n_z;
+    if (nz == 1)
+        lce_warn_add(w, "n_z = 1: one layer has no through-thickness gradient, so no spontaneous "
+                        "curvature at all; set n_z >= %d", need);
+    else if (nz < 4)
+        lce_warn_add(w, "n_z = %d is too few layers for the curvature moment's end corrections: "
+                        "expect ~1e-3 or more relative error in the spontaneous curvature; set "
+                        "n_z >= %d", nz, need);
+    else if (nz < need)
+        lce_warn_add(w, "n_z = %d is coarse for h/d = %.3g (layers of dz/d = %.2g for a bleaching "
+                        "front of width ~d): expect ~%.0e relative error in the spontaneous "
+                        "curvature; set n_z >= %d", nz, p->h / p->d, p->h / (p->d * nz),
+                     lce_photo_nz_error(p, nz), need);
+}

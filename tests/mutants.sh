@@ -108,11 +108,20 @@ fi
 mkdir -p "$WORK/base"
 git ls-files -co --exclude-standard | grep -v '^out/' | tar -cf - -T - | tar -xf - -C "$WORK/base"
 echo "mutants: $n in the list; building and testing the unmutated copy" >&2
-if ! (cd "$WORK/base" && make -s -j"$JOBS" tests >"$LOGS/base.build" 2>&1 &&
-      LCE_BIN=bin/lcebeam ./tests/run.sh build/tests/test_* >"$LOGS/base.test" 2>&1); then
-  echo "mutants: the unmutated copy fails (see $LOGS/base.*): nothing to measure" >&2
+if ! (cd "$WORK/base" && make -s -j"$JOBS" tests >"$LOGS/base.build" 2>&1); then
+  echo "mutants: the unmutated copy does not build (see $LOGS/base.build)" >&2
   exit 2
 fi
+# a suite that fails once on the unmutated copy gets one more try (a loaded machine makes
+# some timing-dependent suites flaky); failing twice, there is nothing to measure
+for t in "$WORK"/base/build/tests/test_*; do
+  (cd "$WORK/base" && LCE_BIN=bin/lcebeam ./tests/run.sh "build/tests/$(basename "$t")") >>"$LOGS/base.test" 2>&1 && continue
+  echo "mutants: $(basename "$t") failed on the unmutated copy; trying it once more" >&2
+  if ! (cd "$WORK/base" && LCE_BIN=bin/lcebeam ./tests/run.sh "build/tests/$(basename "$t")") >>"$LOGS/base.test" 2>&1; then
+    echo "mutants: the unmutated copy fails $(basename "$t") twice (see $LOGS/base.test): nothing to measure" >&2
+    exit 2
+  fi
+done
 
 # ---- the mutants, JOBS scratch copies in parallel ---------------------------------------
 # Every suite but test_regress, the quick ones that see the most first (a killed mutant

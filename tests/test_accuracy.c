@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "heat.h"
+#include "photochem.h"
 #include "split.h"
 #include "util_scene.h"
 
@@ -162,6 +164,74 @@ START_TEST(no_heat_stage_with_chemical_effects_drops_nothing)
 }
 END_TEST
 
+/* max over the run of |kappa_s_probe - ref| / max |ref kappa_s_probe| */
+static double kappa_rel(const hist_t *a, const hist_t *b)
+{
+    int c = col(a, "kappa_s_probe");
+    double e = 0.0, m = 0.0;
+    for (int i = 0; i < a->n; i++) {
+        e = fmax(e, fabs(a->v[i][c] - b->v[i][c]));
+        m = fmax(m, fabs(b->v[i][c]));
+    }
+    return e / m;
+}
+
+START_TEST(nz_warnings_tell_the_truth)
+{
+    /* The n_z warnings quote a measured error model (photochem.c, heat.c): check it on
+     * runs it was not fitted on, against n_z = 64 -- the quoted error within a factor 2.5
+     * of the measured one (the thermal one: at most 2.5 times below it), and the n_z it
+     * asks for meeting the target (1e-4 of the curvature; 1e-4 L on the tip for the
+     * thermal part).  Measured: 7.5e-4 said 3.8e-4; 1.9e-3 said 1.8e-3; 1.4e-4 L said
+     * up to 7.1e-4 L; at the n_z asked for 2.7e-5, 3.6e-5, 1.1e-5 L. */
+    struct { const char *h, *eff, *J; int nz; } c[] = {
+        {"h=50e-6", "effects=chemical", "J=400", 6},   /* bleaching front, chemical */
+        {"h=150e-6", "effects=both", "J=400", 8},
+        {"h=10e-6", "effects=thermal", "J=40000", 4},  /* the thermal part */
+    };
+    for (size_t k = 0; k < sizeof c / sizeof *c; k++) {
+        char nz[32], nzr[32];
+        const char *ref[] = {c[k].h, c[k].eff, c[k].J, "n_z=64", NULL};
+        run_hist("bend", ref, &HB, NULL);
+        lce_params p;
+        load(&p, "bend");
+        set(&p, c[k].h);
+        set(&p, c[k].eff);
+        set(&p, c[k].J);
+        snprintf(nz, sizeof nz, "n_z=%d", c[k].nz);
+        set(&p, nz);
+        const int thermal = p.effects == LCE_FX_THERMAL;
+        const double said = thermal ? lce_heat_nz_tip_error(&p, c[k].nz) : lce_photo_nz_error(&p, c[k].nz);
+        int need = 0;
+        if (thermal)
+            for (need = c[k].nz; 2.0 * lce_heat_nz_tip_error(&p, need) > 1e-4; need++) {}
+        else
+            need = lce_photo_nz_needed(&p, 1e-4);
+        lce_split *s = lce_split_alloc(&p, NULL);
+        const lce_warnings *w = lce_split_warnings(s);
+        int warned = 0;
+        for (int i = 0; i < w->n; i++) warned |= strstr(w->msg[i], "is coarse") != NULL;
+        ck_assert_msg(warned, "%s %s: no n_z warning", c[k].h, nz);
+        lce_split_free(s);
+        const char *run[] = {c[k].h, c[k].eff, c[k].J, nz, NULL};
+        run_hist("bend", run, &HA, NULL);
+        double got = thermal ? tip_diff(&HA, &HB, 5e-3, NULL) : kappa_rel(&HA, &HB);
+        snprintf(nzr, sizeof nzr, "n_z=%d", need);
+        const char *rec[] = {c[k].h, c[k].eff, c[k].J, nzr, NULL};
+        run_hist("bend", rec, &HA, NULL);
+        double at_need = thermal ? tip_diff(&HA, &HB, 5e-3, NULL) : kappa_rel(&HA, &HB);
+        fprintf(stderr, "n_z warning, %s %s %s %s: said %.2e, measured %.2e (%s); at the n_z = %d "
+                "it asks for: %.2e\n", c[k].h, c[k].eff, c[k].J, nz, said, got,
+                thermal ? "L on the tip" : "of the curvature", need, at_need);
+        ck_assert_double_le(got, 2.5 * said);
+        /* the thermal model is a bound (the thermal curvature of the unbleached start; at
+         * J = 4e4 the first output row, 0.05 s, is already well bleached: 0.19 of it) */
+        if (!thermal) ck_assert_double_ge(got, said / 2.5);
+        ck_assert_double_le(at_need, 1e-4);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("accuracy");
@@ -171,6 +241,7 @@ int main(void)
     tcase_add_test(tc, two_scale_heat_against_cn_in_the_coupled_bend);
     tcase_add_test(tc, heat_choice_follows_the_physics_not_the_dt_setting);
     tcase_add_test(tc, no_heat_stage_with_chemical_effects_drops_nothing);
+    tcase_add_test(tc, nz_warnings_tell_the_truth);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);

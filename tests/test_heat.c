@@ -544,6 +544,48 @@ START_TEST(test_auto_choice_and_factors)
 }
 END_TEST
 
+static double anti_moment(double h, double d, double z)
+{
+    double P = z * z * z / 6 - h * h * z / 8, P1 = z * z / 2 - h * h / 8, P2 = z, P3 = 1.0;
+    return exp((z - 0.5 * h) / d) * d * (P - d * P1 + d * d * P2 - d * d * d * P3);
+}
+
+START_TEST(test_nz_thermal_warning)
+{
+    /* the thermal curvature's n_z error: kappa_th0 by Simpson against the closed form of
+     * 12 C_th/(k h^3) |int (z^3/6 - h^2 z/8) zeta J e^{(z - h/2)/d} dz|; quiet at the
+     * defaults (2.9e-6 L at n_z = 6, measured 2.9e-6 in the coupled bend), said at J = 4e4 */
+    lce_params p = base(6, LCE_HEAT_AUTO);
+    p.h_c = 5.0;
+    const double h = p.h, d = p.d, a = h / d;
+    /* int_{-h/2}^{h/2} P(z) e^{(z - h/2)/d} dz, P = z^3/6 - h^2 z/8, in closed form:
+     * the antiderivative e^{(z - h/2)/d} d (P - d P' + d^2 P'' - d^3 P''') */
+    const double I = anti_moment(h, d, 0.5 * h) - anti_moment(h, d, -0.5 * h);
+    double k0 = 12 * p.C_th / (p.k_a * h * h * h) * fabs(p.zeta * p.J * I);
+    double want = 0.83 * (1 + 0.15 * a / 6) / 36 * k0 * 0.5 * p.L;
+    fprintf(stderr, "thermal curvature scale %.6g /m, n_z = 6 tip error model %.3e L (%.3e)\n", k0,
+            want, lce_heat_nz_tip_error(&p, 6));
+    ck_assert_double_eq_tol(lce_heat_nz_tip_error(&p, 6), want, 1e-6 * want);
+    lce_heat *ht = lce_heat_alloc(&p, 1, NULL);
+    lce_warnings w;
+    lce_warn_init(&w);
+    lce_heat_warnings(ht, &w);
+    ck_assert_int_eq(w.n, 0);
+    lce_heat_free(ht);
+    p.J = 4e4;
+    p.n_z = 4;
+    ht = lce_heat_alloc(&p, 1, NULL);
+    lce_warn_init(&w);
+    lce_heat_warnings(ht, &w);
+    ck_assert_int_eq(w.n, 1);
+    ck_assert_ptr_nonnull(strstr(w.msg[0], "n_z = 4 is coarse for the thermal spontaneous curvature"));
+    ck_assert_ptr_nonnull(strstr(w.msg[0], "set n_z >= 15"));
+    lce_heat_free(ht);
+    p.effects = LCE_FX_CHEMICAL;
+    ck_assert_double_eq(lce_heat_nz_tip_error(&p, 4), 0.0);
+}
+END_TEST
+
 static Suite *heat_suite(void)
 {
     Suite *s = suite_create("heat");
@@ -558,6 +600,7 @@ static Suite *heat_suite(void)
     tcase_add_test(tc, test_two_scale_steady_is_cn_steady);
     tcase_add_test(tc, test_two_scale_keeps_the_thermal_curvature);
     tcase_add_test(tc, test_auto_choice_and_factors);
+    tcase_add_test(tc, test_nz_thermal_warning);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -446,6 +446,52 @@ START_TEST(test_strain_moment_accuracy)
 }
 END_TEST
 
+START_TEST(test_nz_warnings)
+{
+    /* the scenes' own n_z say nothing; h/d = 25 at n_z = 6 says the model's number and the
+     * n_z that meets 1e-4 with a factor 2 to spare; too few layers are said as such */
+    const char *scenes[] = {"data/photostress.scene", "data/bend.scene", "data/oscill.scene"};
+    char err[512];
+    for (int i = 0; i < 3; i++) {
+        lce_params p;
+        lce_params_defaults(&p);
+        ck_assert_int_eq(lce_params_read_file(&p, scenes[i], err, sizeof err), LCE_OK);
+        lce_warnings w;
+        lce_warn_init(&w);
+        lce_photo_warnings(&p, &w);
+        ck_assert_msg(w.n == 0, "%s: %s", scenes[i], w.msg[0]);
+        fprintf(stderr, "%s: n_z = %d, model error %.2e, n_z needed for 1e-4: %d\n", scenes[i], p.n_z,
+                lce_photo_nz_error(&p, p.n_z), lce_photo_nz_needed(&p, 1e-4));
+    }
+    lce_params p = base(6);
+    p.h = 200e-6;
+    lce_warnings w;
+    lce_warn_init(&w);
+    lce_photo_warnings(&p, &w);
+    ck_assert_int_eq(w.n, 1);
+    ck_assert_str_eq(w.msg[0], "n_z = 6 is coarse for h/d = 25 (layers of dz/d = 4.2 for a bleaching "
+                               "front of width ~d): expect ~1e-02 relative error in the spontaneous "
+                               "curvature; set n_z >= 22");
+    ck_assert_double_eq_tol(lce_photo_nz_error(&p, 6), 9.1e-3 * pow(25.0, 2.55) * pow(6.0, -4.38), 1e-15);
+    ck_assert_int_eq(lce_photo_nz_needed(&p, 1e-4), 22);
+    ck_assert_double_le(2.0 * lce_photo_nz_error(&p, 22), 1e-4);
+    ck_assert_double_gt(2.0 * lce_photo_nz_error(&p, 21), 1e-4);
+    p.effects = LCE_FX_THERMAL;                 /* n_c does not enter eq. (1) */
+    lce_warn_init(&w);
+    lce_photo_warnings(&p, &w);
+    ck_assert_int_eq(w.n, 0);
+    const int few[2] = {1, 3};
+    for (int k = 0; k < 2; k++) {
+        p = base(few[k]);
+        lce_warn_init(&w);
+        lce_photo_warnings(&p, &w);
+        ck_assert_int_eq(w.n, 1);
+        ck_assert_ptr_nonnull(strstr(w.msg[0], few[k] == 1 ? "no through-thickness gradient" : "too few layers"));
+        ck_assert_ptr_nonnull(strstr(w.msg[0], "set n_z >= 4"));
+    }
+}
+END_TEST
+
 static Suite *photo_suite(void)
 {
     Suite *s = suite_create("photochem");
@@ -457,6 +503,7 @@ static Suite *photo_suite(void)
     tcase_add_test(tc, test_conservation);
     tcase_add_test(tc, test_mirror);
     tcase_add_test(tc, test_decay_steady);
+    tcase_add_test(tc, test_nz_warnings);
     tcase_add_test(tc, test_decay_order_dt);
     tcase_add_test(tc, test_no_light_gamma0);
     tcase_add_test(tc, test_cache_and_errors);
