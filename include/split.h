@@ -90,6 +90,14 @@ void lce_split_get_stats(const lce_split *s, lce_split_stats *st);
  * control", "output", "interrupted"; NULL if nothing failed), the time it was stepping
  * to [s] and its residual (NAN where the stage has none).  Any pointer may be NULL. */
 void lce_split_failure(const lce_split *s, const char **stage, double *t, double *residual);
+/* After a failed run: which setting to change, one clause of text for the message and
+ * summary.tsv's fail_advice (empty when nothing failed).  Read from the failure and the
+ * last accepted state: a staggered iteration that cannot converge by its settings names
+ * split_max/split_tol; a rod or split failure on elements that turned by more than 0.5 rad
+ * each (coarse for Newton and for the light's angle) names n_s with the count for 0.5 rad
+ * (and dt in dynamics); otherwise dt (a quarter of it); error control names dt_min and
+ * rtol; a NaN names the stage's inputs. */
+int lce_split_advice(const lce_split *s, char *buf, size_t len);
 /* Warnings about the settings, collected at alloc (lce_warn.h). */
 const lce_warnings *lce_split_warnings(const lce_split *s);
 

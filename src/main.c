@@ -293,9 +293,11 @@ static int report(const lce_split *s, const lce_params *p, int rc, const char *s
         return EXIT_IO;
     }
     if (rc != LCE_OK) {
-        msg("%s: step rejected down to dt_min at t = %.9g s: stage '%s' failed (%s, residual %.3g); "
+        char adv[320];
+        lce_split_advice(s, adv, sizeof adv);
+        msg("%s: step rejected down to dt_min at t = %.9g s: stage '%s' failed (%s, residual %.3g)%s%s; "
             "partial output in %s/history.partial.tsv",
-            scene, fail_t, stage ? stage : "?", lce_strerror(rc), fail_res, dir);
+            scene, fail_t, stage ? stage : "?", lce_strerror(rc), fail_res, adv[0] ? ": " : "", adv, dir);
         return EXIT_SOLVER;
     }
     msg("%s: t_end = %g s in %ld steps (%ld rejected), %.3f s; output in %s", p->name, p->t_end,

@@ -667,6 +667,9 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
         put(buf, len, &o, "fail_stage\t%s\n", s->fail_stage);
         put(buf, len, &o, "fail_t\t%.17g\n", s->fail_t);
         put(buf, len, &o, "fail_residual\t%.17g\n", s->fail_res);
+        char adv[320];
+        lce_split_advice(s, adv, sizeof adv);
+        put(buf, len, &o, "fail_advice\t%s\n", adv[0] ? adv : "none");
     }
     return o < len ? (int)o : -1;
 }
@@ -687,3 +690,36 @@ void lce_split_failure(const lce_split *s, const char **stage, double *t, double
 }
 
 const lce_warnings *lce_split_warnings(const lce_split *s) { return &s->warn; }
+
+#define TURN_MAX 0.5   /* rad an element may turn by: above it Newton and the light's angle
+                        * per element are coarse (oscill at C_ch = 0.1 failed at 1.7 rad on 16
+                        * elements and ran on 48) */
+
+int lce_split_advice(const lce_split *s, char *buf, size_t len)
+{
+    const lce_params *p = s->p;
+    const char *st = s->fail_stage;
+    if (!st || !strcmp(st, "output") || !strcmp(st, "interrupted")) return snprintf(buf, len, "%s", "");
+    if (!strcmp(st, "error control"))
+        return snprintf(buf, len, "the error control wanted steps below dt_min = %g s: lower dt_min or "
+                        "raise rtol (now %g)", p->dt_min, p->rtol);
+    if (strcmp(st, "rod") && strcmp(st, "split iteration"))
+        return snprintf(buf, len, "the %s stage gave NaN or Inf: check the inputs it reads (J, h, d, "
+                        "k_a, h_c, T_0)", st);
+    if (!strcmp(st, "split iteration") && (p->split_max < 5 || p->split_tol < 1e-12))
+        return snprintf(buf, len, "the staggered iteration cannot confirm convergence with split_max "
+                        "= %d, split_tol = %g: raise them (defaults 30, 1e-6)", p->split_max, p->split_tol);
+    double turn = 0.0;   /* the largest turning of an element in the last accepted state */
+    for (int e = 0; e < s->n_s; e++) turn = fmax(turn, fabs(s->rod->theta[e + 1] - s->rod->theta[e]));
+    if (turn > TURN_MAX) {   /* at most 4 times the elements in one go */
+        int need = (int)ceil(s->n_s * fmin(turn / TURN_MAX, 4.0));
+        if (p->inertia)
+            return snprintf(buf, len, "set n_s >= %d (now %d) and dt <= %g s (now %g): the elements "
+                            "turned by up to %.2g rad each (more than %.1f is coarse)", need, s->n_s,
+                            0.5 * p->dt, p->dt, turn, TURN_MAX);
+        return snprintf(buf, len, "set n_s >= %d (now %d): the elements turned by up to %.2g rad each "
+                        "(more than %.1f is coarse)", need, s->n_s, turn, TURN_MAX);
+    }
+    return snprintf(buf, len, "set dt <= %g s (now %g): the step is too long for the %s from the last "
+                    "state", 0.25 * p->dt, p->dt, strcmp(st, "rod") ? "staggered iteration" : "rod's Newton");
+}

@@ -317,6 +317,8 @@ START_TEST(run_with_nan_halves_to_dt_min_then_stops)
     ck_assert_int_gt(lce_split_summary(s, rc, buf, sizeof buf), 0);
     ck_assert_ptr_nonnull(strstr(buf, "fail_stage\tphotochemistry\n"));
     ck_assert_ptr_nonnull(strstr(buf, "fail_t\t"));
+    /* and what to change (issue 11 item 5) */
+    ck_assert_ptr_nonnull(strstr(buf, "fail_advice\tthe photochemistry stage gave NaN or Inf: check the inputs"));
     rm_tmp();
     lce_split_free(s);
 }
@@ -350,9 +352,54 @@ START_TEST(run_with_split_never_converging_halves_then_stops)
     /* the residual is the relative change of the last iteration: a number, > split_tol */
     ck_assert(isfinite(s->fail_res) || isinf(s->fail_res));
     ck_assert_double_gt(s->fail_res, p.split_tol);
+    char adv[320];
+    lce_split_advice(s, adv, sizeof adv);
+    ck_assert_str_eq(adv, "the staggered iteration cannot confirm convergence with split_max = 1, "
+                          "split_tol = 1e-15: raise them (defaults 30, 1e-6)");
     ck_assert_int_eq(rows, 1);
     ck_assert(!exists(tmpdir, "history.tsv"));
     rm_tmp();
+    lce_split_free(s);
+}
+END_TEST
+
+START_TEST(rod_failure_names_the_setting_that_cures_it)
+{
+    /* oscill with C_ch = 0.1 (12 times the curvature): the 16 graded elements whip, Newton
+     * fails at 0.85 s with every dt down to dt_min.  The advice names n_s (from the
+     * elements' turning, capped at 4 times) and dt; the run with them passes that time. */
+    lce_params p;
+    load(&p, "oscill");
+    set(&p, "C_ch=0.1");
+    set(&p, "t_end=1");
+    set(&p, "dt_out=0.01");
+    lce_split *s = lce_split_alloc(&p, NULL);
+    ck_assert_ptr_nonnull(s);
+    mk_tmp();
+    int rc = run_into(s, tmpdir, NULL);
+    rm_tmp();
+    char adv[320];
+    lce_split_advice(s, adv, sizeof adv);
+    fprintf(stderr, "oscill C_ch = 0.1: rc %d, stage '%s' at t %.4g: %s\n", rc, s->fail_stage, s->fail_t, adv);
+    ck_assert_int_eq(rc, LCE_ENEWTON);
+    ck_assert_str_eq(s->fail_stage, "rod");
+    int n_s = 0;
+    double dt = 0;
+    ck_assert_int_eq(sscanf(adv, "set n_s >= %d (now 16) and dt <= %lf s (now 0.0005)", &n_s, &dt), 2);
+    ck_assert_int_gt(n_s, 16);
+    ck_assert_double_lt(dt, p.dt);
+    lce_split_free(s);
+    char kv[64];
+    snprintf(kv, sizeof kv, "n_s=%d", n_s);
+    set(&p, kv);
+    snprintf(kv, sizeof kv, "dt=%.17g", dt);
+    set(&p, kv);
+    s = lce_split_alloc(&p, NULL);
+    mk_tmp();
+    rc = run_into(s, tmpdir, NULL);
+    rm_tmp();
+    fprintf(stderr, "oscill C_ch = 0.1 with n_s = %d, dt = %g: rc %d, t = %g\n", n_s, dt, rc, s->t);
+    ck_assert_int_eq(rc, LCE_OK);
     lce_split_free(s);
 }
 END_TEST
@@ -441,6 +488,7 @@ int main(void)
     tcase_add_test(tc, rod_newton_failure_direct);
     tcase_add_test(tc, run_with_nan_halves_to_dt_min_then_stops);
     tcase_add_test(tc, run_with_split_never_converging_halves_then_stops);
+    tcase_add_test(tc, rod_failure_names_the_setting_that_cures_it);
     tcase_add_test(tc, run_recovers_from_split_failures_by_halving);
     tcase_add_test(tc, fixed_step_returns_to_dt_after_a_rejection);
     suite_add_tcase(su, tc);
