@@ -208,12 +208,12 @@ START_TEST(history_energies_of_a_released_arc_under_gravity)
     /* oscill released from its arc in the dark, with gravity: after 20 steps E_kin is the
      * kinetic energy of the nodal velocities, 1/2 int rho A |v|^2 dS (v linear per element)
      * + 1/2 sum rho I l_i omega_i^2 (l_i the tributary length); E_tot - E_kin - E_el is the
-     * potential rho A g sum l_i y_i of the nodes; and the energy-conserving step keeps E_tot
+     * potential rho A g sum l_i y_i of the nodes; and the energy-conserving step (rho_inf = 1) keeps E_tot
      * at its start, EI kappa0^2 L/2 + rho A g sum l_i y_i of the exact arc. */
     static lce_params pp;
     lce_params *p = &pp;
     load(p, "oscill");
-    const char *const sets[] = {"J=0", "t_end=0.01", "dt_out=0.01", "n_s=12", "gravity=9.81", NULL};
+    const char *const sets[] = {"J=0", "t_end=0.01", "dt_out=0.01", "n_s=12", "gravity=9.81", "rho_inf=1", NULL};
     for (int i = 0; sets[i]; i++) set(p, sets[i]);
     lce_split *s = lce_split_alloc(p, NULL);
     ck_assert_ptr_nonnull(s);

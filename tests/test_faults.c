@@ -365,12 +365,14 @@ END_TEST
 
 START_TEST(rod_failure_names_the_setting_that_cures_it)
 {
-    /* oscill with C_ch = 0.1 (12 times the curvature): the 16 graded elements whip, Newton
-     * fails at 0.85 s with every dt down to dt_min.  The advice names n_s (from the
+    /* oscill with C_ch = 0.1 (12 times the curvature) on the energy-conserving step
+     * (rho_inf = 1; generalized-alpha's dissipation at 0.75 damps the whip and passes): the
+     * 16 graded elements whip, Newton fails at 0.46 s with every dt down to dt_min.  The advice names n_s (from the
      * elements' turning, capped at 4 times) and dt; the run with them passes that time. */
     lce_params p;
     load(&p, "oscill");
     set(&p, "C_ch=0.1");
+    set(&p, "rho_inf=1");
     set(&p, "t_end=1");
     set(&p, "dt_out=0.01");
     lce_split *s = lce_split_alloc(&p, NULL);
