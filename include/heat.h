@@ -100,4 +100,12 @@ void lce_heat_warnings(const lce_heat *ht, lce_warnings *w);
  * crank-nicolson near source jumps" with the accepted step counts). */
 int lce_heat_describe(const lce_heat *ht, char *buf, size_t len);
 
+/* The semi-discrete heat equation both methods integrate (heat.c), for the stability
+ * analysis: rho c_s d(theta)/dt = -K theta + bw .* H per cross-section, theta = T - T_env
+ * [K], K symmetric positive definite tridiagonal with diagonal d[n_z] and off-diagonal
+ * e[n_z - 1] [W/(m^3 K)] (the faces through the boundary conductance G_b), bw[n_z] the
+ * source weights (1 inside, 1 - G_b dz/(6 k_a) in the face cells).  CN's fixed point and
+ * the two-scale model's steady state are K theta = bw .* H.  Allocates nothing. */
+void lce_heat_operator(const lce_params *p, int n_z, double *d, double *e, double *bw);
+
 #endif

@@ -52,4 +52,44 @@ void lce_band_matvec(const lce_band *b, const double *x, double *y);
 int lce_band_factor(lce_band *b);
 int lce_band_solve(lce_band *b, double *B, int nrhs, int ldb);
 
+/* Dense matrices (column-major, leading dimension = rows) for the stability analysis:
+ * one object per problem size n holds the workspace of every operation on matrices of
+ * up to n x n (queried from LAPACK at alloc), so nothing allocates afterwards.
+ *   lce_dense_eig        eigenvalues (wr + i wi) of the general matrix A (destroyed;
+ *                        dgeev with balancing), and the right eigenvectors into vr if
+ *                        vectors = 1 (LAPACK's real storage of complex pairs)
+ *   lce_dense_lu_solve   A X = B by LU with partial pivoting (dgesv; A overwritten)
+ *   lce_dense_chol       A = L L^T of an SPD A (dpotrf, lower), _chol_solve with it
+ *   lce_dense_nullspace  an orthonormal basis Z (n x (n - m)) of the null space of the
+ *                        m x n matrix G (full row rank m <= n), from the QR of G^T
+ *                        (dgeqrf, dorgqr); returns the smallest |R_ii| / max |R_ii| in
+ *                        *rcond (a rank check)
+ *   lce_dense_sygv       K x = w M x, K symmetric, M SPD (dsygv): w ascending, K
+ *                        overwritten by M-orthonormal eigenvectors, M by its factor
+ *   lce_dense_zshift     complex LU of A - s I (zgetrf), _zsolve solves with it (for
+ *                        inverse iteration about a complex shift s)
+ * Return 0, or LAPACK's info (> 0: singular, not converged, not positive definite;
+ * < 0: bad argument, or a size beyond the object). */
+typedef struct {
+    int n;
+    double *wr, *wi, *vr;    /* eigenvalues, right eigenvectors (n x n) */
+    double *work;            /* LAPACK workspace */
+    int lwork;
+    int *ipiv;
+    double *tau;
+    void *z;                 /* complex n x n: the factors of A - s I */
+} lce_dense;
+
+lce_dense *lce_dense_alloc(int n);
+void lce_dense_free(lce_dense *d);
+int lce_dense_eig(lce_dense *d, int n, double *A, int vectors);
+int lce_dense_lu_solve(lce_dense *d, int n, double *A, double *B, int nrhs);
+int lce_dense_chol(int n, double *A);
+int lce_dense_chol_solve(int n, const double *A, double *B, int nrhs);
+int lce_dense_nullspace(lce_dense *d, int m, int n, const double *G, double *Z, double *rcond);
+int lce_dense_sygv(lce_dense *d, int n, double *K, double *M, double *w);
+int lce_dense_zshift(lce_dense *d, int n, const double *A, double sr, double si);
+/* x: n complex values as (re, im) pairs, overwritten by (A - s I)^{-1} x. */
+int lce_dense_zsolve(lce_dense *d, int n, double *x);
+
 #endif

@@ -76,4 +76,29 @@ double lce_photo_nz_error(const lce_params *p, int n_z);
 int lce_photo_nz_needed(const lce_params *p, double target);
 void lce_photo_warnings(const lce_params *p, lce_warnings *w);
 
+/* The semi-discrete cis kinetics of one column, the right-hand side that lce_photo_step
+ * integrates (eqs. 2, 4, 5 on the layers; the stability analysis linearizes it): light
+ * entering through `face` (+1 top, -1 bottom) with Jin >= 0 [W/m^2], layer values
+ * nc[n_z] (the column layout above), c = dz/d, a_j = c (1 - n_j), E_j = e^{-a_j},
+ * J_in,j the intensity entering layer j (Beer-Lambert from the lit face), Ja_j =
+ * J_in,j (1 - E_j) what the layer absorbs:
+ *   rate_j = Gamma Jl_j (1 - n_j) - decay n_j/tau = (Gamma/c) Ja_j - decay n_j/tau [1/s]
+ *   H_j    = zeta <n_t J>_j + decay (U - Delta) n_j/tau = (zeta/c) Ja_j + ...  [W/m^3]
+ * (Jl = Ja/a the layer-average intensity; decay = 1 when the key is on).  Derivatives,
+ * column-major n_z x n_z ([j + n_z k] = d out_j/d n_k: lower triangular in the order
+ * from the lit face), and by Jin [n_z].  Any output may be NULL.  Allocates nothing. */
+void lce_photo_column(const lce_params *p, int n_z, int face, double Jin, const double *nc,
+                      double *rate, double *H, double *drate_dn, double *drate_dJ,
+                      double *dH_dn, double *dH_dJ);
+
+/* The steady profile of a column under constant light (decay = on): the fixed point of
+ * lce_photo_step.  Marching from the lit face, layer j's n solves
+ *   (Gamma tau/c) J_in,j (1 - e^{-c (1 - n)}) = n,
+ * one monotone scalar equation (left side decreasing in n, right side increasing),
+ * solved by Newton from n = 1, which descends monotonically for this concave function,
+ * until the iterates stop moving (round-off); then J_in,j+1 = J_in,j e^{-a_j}.
+ * Writes nc[n_z].  LCE_OK, or LCE_EARG (Jin < 0 or not finite, or decay = off with
+ * Jin > 0 and Gamma > 0: n_c then grows until full bleaching, no steady state). */
+int lce_photo_column_steady(const lce_params *p, int n_z, int face, double Jin, double *nc);
+
 #endif

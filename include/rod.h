@@ -159,4 +159,23 @@ void lce_rod_get_unknowns(const lce_rod *r, double *u);
 int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kappa_s,
                  const double *u, double *res, lce_band *jac);
 
+/* --- Linearization (the stability analysis) -------------------------------------------
+ * The semi-discrete dynamics the dynamic step integrates, in the scaled variables of u
+ * and scaled time tau = t / lce_rod_time_scale(r):
+ *   M u'' + C u' + R(u; eps_bar, kappa_s) = 0,
+ * R the equilibrium residual (lce_rod_eval with dt <= 0; its element rows are
+ * algebraic: M = C = 0 there).  Fills, column-major N x N (N = lce_rod_n_unknowns):
+ * K = dR/du at u (clamp rows identity, as the assembler leaves them), M the mass of the
+ * dynamic step (consistent translational, lumped rotary; zero on clamp rows), C its
+ * damping (the viscous force on the translations; zero on clamp rows), and
+ * D = dR/d(eps_bar, kappa_s), N x 2 n_cs (n_cs = nq n_s): the eps_bar sections, then the
+ * kappa_s sections [per 1/m], zero on clamp rows; cdir[2 n_s] the unit direction of each
+ * element's chord at u.  Any of K, M, C, D, cdir may be NULL.  Whatever the inertia
+ * setting (M and C are those of inertia = on).  Uses the rod's own band and scratch
+ * (a later step refactors).  LCE_OK or LCE_ENAN. */
+int lce_rod_linearize(lce_rod *r, const double *eps_bar, const double *kappa_s, const double *u,
+                      double *K, double *M, double *C, double *D, double *cdir);
+/* sqrt(rho A L^4/(E I)) [s], the rod's time unit; L [m] its length unit. */
+double lce_rod_time_scale(const lce_rod *r);
+
 #endif

@@ -98,6 +98,9 @@ void lce_split_failure(const lce_split *s, const char **stage, double *t, double
  * (and dt in dynamics); otherwise dt (a quarter of it); error control names dt_min and
  * rtol; a NaN names the stage's inputs. */
 int lce_split_advice(const lce_split *s, char *buf, size_t len);
+/* The angles of the accepted state at the cross-sections [rad]: the rod's n_cs sections,
+ * then the probe (*n = n_cs + 1).  Valid until the next step. */
+const double *lce_split_section_theta(const lce_split *s, int *n);
 /* Warnings about the settings, collected at alloc (lce_warn.h). */
 const lce_warnings *lce_split_warnings(const lce_split *s);
 

@@ -398,3 +398,17 @@ void lce_heat_state(lce_heat *ht, lce_state *st)
     LCE_STATE_L(st, "heat.n_acc_qs", &ht->n_acc_qs, 1);
     LCE_STATE_L(st, "heat.n_acc_cn", &ht->n_acc_cn, 1);
 }
+
+void lce_heat_operator(const lce_params *p, int n_z, double *d, double *e, double *bw)
+{
+    /* the matrix of factor_M without rho c_s/delta, the weights of build_rhs */
+    const double dz = p->h / n_z;
+    const double G_b = p->h_c > 0.0 ? 1.0 / (dz / (2.0 * p->k_a) + 1.0 / p->h_c) : 0.0;
+    const double gi = p->k_a / (dz * dz), gb = G_b / dz, w = 1.0 - G_b * dz / (6.0 * p->k_a);
+    for (int j = 0; j < n_z; j++) {
+        const double gl = (j == 0) ? gb : gi, gr = (j == n_z - 1) ? gb : gi;
+        d[j] = gl + gr;
+        if (j < n_z - 1) e[j] = -gi;
+        bw[j] = n_z == 1 ? 2.0 * w - 1.0 : (j == 0 || j == n_z - 1) ? w : 1.0;
+    }
+}

@@ -422,3 +422,66 @@ void lce_photo_warnings(const lce_params *p, lce_warnings *w)
                         "curvature; set n_z >= %d", nz, p->h / p->d, p->h / (p->d * nz),
                      lce_photo_nz_error(p, nz), need);
 }
+
+/* ---- the semi-discrete column (the stability analysis) ------------------------------ */
+
+void lce_photo_column(const lce_params *p, int n_z, int face, double Jin, const double *nc,
+                      double *rate, double *H, double *drate_dn, double *drate_dJ,
+                      double *dH_dn, double *dH_dJ)
+{
+    const double c = p->h / n_z / p->d, G = p->Gamma, zeta = p->zeta;
+    const double itau = p->decay ? 1.0 / p->tau : 0.0, umd = p->decay ? p->U_minus_Delta : 0.0;
+    if (drate_dn) memset(drate_dn, 0, (size_t)n_z * (size_t)n_z * sizeof(double));
+    if (dH_dn) memset(dH_dn, 0, (size_t)n_z * (size_t)n_z * sizeof(double));
+    const int j0 = first_layer(face, n_z), dj = layer_step(face);
+    double Jk = Jin, P = 1.0;   /* J entering layer k, and its share of Jin (prod of E) */
+    for (int k = 0, j = j0; k < n_z; k++, j += dj) {
+        const double a = c * (1.0 - nc[j]), em = -expm1(-a), E = 1.0 - em;   /* eq. (5) */
+        const double Ja = Jk * em;
+        if (rate) rate[j] = G / c * Ja - itau * nc[j];                         /* eq. (2) */
+        if (H) H[j] = zeta / c * Ja + umd * itau * nc[j];                      /* eq. (4) */
+        /* d Ja_j/d n_j = -c J_in E_j; d Ja_j/d n_m = c Ja_j (m before j: J_in grows) */
+        for (int m = 0, l = j0; m <= k; m++, l += dj) {
+            const double dJa = m < k ? c * Ja : -c * Jk * E;
+            if (drate_dn) drate_dn[j + (size_t)n_z * l] = G / c * dJa - (m == k ? itau : 0.0);
+            if (dH_dn) dH_dn[j + (size_t)n_z * l] = zeta / c * dJa + (m == k ? umd * itau : 0.0);
+        }
+        if (drate_dJ) drate_dJ[j] = G / c * P * em;
+        if (dH_dJ) dH_dJ[j] = zeta / c * P * em;
+        Jk *= E;
+        P *= E;
+    }
+}
+
+/* One layer's steady n: f(n) = beta (1 - e^{-c (1 - n)}) - n = 0, f decreasing and
+ * concave, f(1) = -1 < 0: Newton from n = 1 descends monotonically to the root (the
+ * tangent of a concave function lies above it); stop when it stops descending.  In n
+ * (not 1 - n) so that a weakly lit layer's small n keeps its relative precision. */
+static double steady_layer(double beta, double c)
+{
+    if (!(beta > 0.0)) return 0.0;
+    double n = 1.0;
+    for (int it = 0; it < 200; it++) {
+        const double a = c * (1.0 - n);
+        const double f = beta * -expm1(-a) - n, fp = -beta * c * exp(-a) - 1.0;
+        const double nn = n - f / fp;
+        if (!(nn < n)) break;     /* round-off reached: the iterates no longer descend */
+        n = nn > 0.0 ? nn : 0.0;
+    }
+    return n;
+}
+
+int lce_photo_column_steady(const lce_params *p, int n_z, int face, double Jin, double *nc)
+{
+    if (!(Jin >= 0.0) || !isfinite(Jin)) return LCE_EARG;
+    if (!p->decay && Jin > 0.0 && p->Gamma > 0.0) return LCE_EARG;
+    const double c = p->h / n_z / p->d;
+    const double bt = p->decay ? p->Gamma * p->tau / c : 0.0;
+    const int j0 = first_layer(face, n_z), dj = layer_step(face);
+    double Jk = Jin;
+    for (int k = 0, j = j0; k < n_z; k++, j += dj) {
+        nc[j] = steady_layer(bt * Jk, c);
+        Jk *= exp(-c * (1.0 - nc[j]));
+    }
+    return LCE_OK;
+}

@@ -351,7 +351,7 @@ int lce_rod_set_method(lce_rod *r, lce_rod_method m)
 
 /* Element means of the section inputs: the midpoint value (nq = 1) or the 2-point Gauss
  * mean (nq = 2), what the linear-theta element takes (eqs. 10-11). */
-static void element_means(const lce_rod *r, const double *ebq, const double *ksq, double *eb,
+void rod_element_means(const lce_rod *r, const double *ebq, const double *ksq, double *eb,
                           double *ks)
 {
     const int nq = r->nq;
@@ -377,7 +377,7 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
     P->started = 1;
     memcpy(P->ebq, eps_bar, (size_t)(r->nq * n) * sizeof *eps_bar);
     memcpy(P->ksq, kappa_s, (size_t)(r->nq * n) * sizeof *kappa_s);
-    element_means(r, eps_bar, kappa_s, P->eb_cur, P->ks_cur);
+    rod_element_means(r, eps_bar, kappa_s, P->eb_cur, P->ks_cur);
     const double *eb = P->eb_cur, *ks = P->ks_cur;
     if (P->need_init) {   /* N_0 = EA (eps - eps_bar) of the initial shape, eq. (10) */
         const double e_before = elastic_energy(P, P->Np_acc, P->Mp_acc);
@@ -537,7 +537,7 @@ int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kap
     double rn, dts = dt / P->t_scale;
     int dyn = P->dyn && dts > 0;
     if (dyn) rod_prep_step(P, dts);
-    element_means(r, eps_bar, kappa_s, P->eb_sub, P->ks_sub);   /* scratch */
+    rod_element_means(r, eps_bar, kappa_s, P->eb_sub, P->ks_sub);   /* scratch */
     return rod_evaluate(P, u, dyn, dts, P->eb_sub, P->ks_sub, res, jac, &rn);
 }
 

@@ -17,6 +17,8 @@
  *   rod_newton.c  Newton with LU reuse and line search, the predictor of its start
  *   rod_cf.c      closed forms of the quasi-static clamped-free rod (2nd and 4th order),
  *                 the order-4 element's interpolation
+ *   rod_lin.c     the linearization for the stability analysis: static Jacobian, mass
+ *                 and damping of the dynamic step, derivatives by the section inputs
  * Each of rod_cf.c, rod_static.c, rod_ec.c ends with its method-table entries.
  *
  * Scaled variables throughout (rod.c): lengths by L, forces by EI/L^2, moments and
@@ -201,6 +203,11 @@ int rod_init_accel(rod_priv *P, const double *eb, const double *ks, double dt);
 void rod_ga_start(rod_priv *P, double dt);
 int rod_ga_predict_angles(const rod_priv *P, double dt, double *up);
 void rod_kinematics(rod_priv *P, double dt, const double *lam);
+
+/* rod.c: element means of the section inputs (the midpoint value, or the 2-point Gauss
+ * mean), what the linear-theta element takes */
+void rod_element_means(const lce_rod *r, const double *ebq, const double *ksq, double *eb,
+                       double *ks);
 
 /* rod_newton.c */
 int rod_evaluate(rod_priv *P, const double *u, int dyn, double dt, const double *eb,

@@ -723,3 +723,9 @@ int lce_split_advice(const lce_split *s, char *buf, size_t len)
     return snprintf(buf, len, "set dt <= %g s (now %g): the step is too long for the %s from the last "
                     "state", 0.25 * p->dt, p->dt, strcmp(st, "rod") ? "staggered iteration" : "rod's Newton");
 }
+
+const double *lce_split_section_theta(const lce_split *s, int *n)
+{
+    if (n) *n = s->n_all;
+    return s->theta0;
+}
