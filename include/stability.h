@@ -1,0 +1,183 @@
+/* stability.h -- linear stability of the steady lit equilibrium: the steady state, the
+ * coupled system linearized about it, its eigenvalues, and the parameter value where the
+ * leading pair crosses into the right half plane (a Hopf point; issue 16).
+ * Sits above the stages and split, beside main: it uses the stages and the rod's
+ * linearization through their headers; nothing calls it but main and the tests.  It
+ * never prints: messages go into the caller's err buffer, results into structs.
+ *
+ * The system (docs/stability.md has the derivation and the checks).  The semi-discrete
+ * equations the time stepper integrates, on the same mesh, sections and layers:
+ *   rod        M q'' + c M_t q' + R(q, f; eps_bar, kappa_s)/t_s^2 = 0,  R_f(q, f; eps_bar) = 0
+ *              (rod.h lce_rod_linearize: node rows, the element rows algebraic)
+ *   photochem  n_c' = Gamma Jl (1 - n_c) - n_c/tau, Beer-Lambert from the lit face with
+ *              J_in = lit Jbar |cos(theta_cs + alpha)| (photochem.h lce_photo_column)
+ *   heat       rho c_s T' = -K (T - T_env) + bw .* H(n_c, theta_cs)  (heat.h; only when
+ *              modeled: effects != chemical)
+ *   strains    eps_bar, kappa_s = lce_photo_strain(n_c, T) (linear, eqs. 1, 10, 11)
+ * Steady state: every time derivative zero -- exactly the fixed point of lce_split_step
+ * (the photochemistry's relax of the steady J, CN's K theta = b(H), the Newmark step at
+ * rest is the static equilibrium).  Found by Newton on the section angles theta_cs
+ * (the photochemistry, heat and rod solved exactly inside, the Jacobian from their
+ * linearizations), from the straight beam, then with continuation in Jbar, then from a
+ * time march of the split; the info says which.
+ * Linearization x' = A x: the full Jacobian (unknowns q, f, v, n_c, T; clamped dofs
+ * removed) is reduced exactly to an ODE before the eigenvalues: each element's force is
+ * split along and across its chord; the axial part is algebraic with the compliance
+ * 1/EA and is eliminated (Schur complement); the transverse part is the multiplier of
+ * the unshearability constraint G q = 0, eliminated with an orthonormal basis Z of
+ * null(G) (q = Z y).  What remains, x = (y, y', n_c, T), has a regular mass matrix, so
+ * every eigenvalue is finite (no infinite eigenvalues to discard, none of the spurious
+ * large ones a pencil of index 3 leaves in floating point); dgeev with balancing.
+ *
+ * Units: eigenvalues in 1/s (re = growth rate sigma, im = angular frequency); key values
+ * in the key's SI unit.
+ */
+#ifndef LCE_STABILITY_H
+#define LCE_STABILITY_H
+
+#include <stddef.h>
+
+#include "params.h"
+
+/* How the steady state was found. */
+enum { LCE_STEADY_NEWTON = 1, LCE_STEADY_CONTINUATION = 2, LCE_STEADY_MARCH = 3 };
+
+/* One eigenvalue and what its eigenvector is made of. */
+typedef struct {
+    double re, im;          /* [1/s]; im >= 0 (of a complex pair only the upper one) */
+    int rod_mode;           /* the rod's own mode (at the equilibrium, without light
+                             * feedback and damping; 1 = lowest frequency) carrying the
+                             * largest mass-weighted share of the rod part; 0: none */
+    double share_rod, share_photo, share_heat;
+                            /* shares of the eigenvector's strain-equivalent norm: the
+                             * bending strain h/2 dkappa, C_ch dn_c, C_th dT, each
+                             * integrated over the beam (sum 1) */
+} lce_stab_mode;
+
+typedef struct {
+    int steady_method;      /* LCE_STEADY_* */
+    int steady_iters;       /* Newton iterations on theta_cs (all continuation steps) */
+    int steady_substeps;    /* continuation steps in Jbar (1: none) */
+    double steady_t_march;  /* time marched before Newton [s] (0: none) */
+    double steady_residual; /* max |Phi(theta) - theta| at the end [rad] */
+    double tip_x, tip_y, tip_theta;   /* equilibrium tip [m], [rad] */
+    double graze;           /* smallest |cos(theta_cs + alpha)| over the lit sections (1 dark) */
+    int n_full;             /* unknowns of the full linearization */
+    int n_reduced;          /* of the reduced ODE (the eigenproblem's size) */
+    double rcond_G;         /* rank check of the constraint Jacobian G */
+    int n_modes;            /* eigenvalues listed in modes (conjugates dropped) */
+} lce_stab_info;
+
+typedef struct lce_stab lce_stab;
+
+/* Whether the analysis applies to the validated parameters p.  LCE_OK, or LCE_EPARSE
+ * with one line in err naming the key (where it was set) and why: steady light needs
+ * pulse_off = 0 (or no light), decay = on under light (else n_c grows until full
+ * bleaching, no lit equilibrium), inertia = on (the quasi-static model has no inertia
+ * and no oscillation to find).  The grazing test needs the equilibrium: see
+ * lce_stab_linearize. */
+int lce_stab_applies(const lce_params *p, char *err, size_t errlen);
+
+/* Everything for p (kept by pointer; must outlive st): mesh, sections, a quasi-static
+ * rod on the same element, work space.  NULL on failure with *rc = LCE_ENOMEM or
+ * LCE_EARG (p cannot be discretized). */
+lce_stab *lce_stab_alloc(const lce_params *p, int *rc);
+void lce_stab_free(lce_stab *st);
+
+/* The steady lit equilibrium, Newton from the section angles theta0[n_cs] (NULL:
+ * straight), then the fallbacks (file header).  LCE_OK, or LCE_ENEWTON with err saying
+ * why no equilibrium was found. */
+int lce_stab_steady(lce_stab *st, const double *theta0, char *err, size_t errlen);
+
+/* The reduced linearization at the steady state.  LCE_OK; LCE_EPARSE when a lit
+ * section is within GRAZE (1e-6) of grazing incidence, where J |cos(theta + alpha)| is
+ * not differentiable (err names the section and the key alpha); LCE_ELAPACK when a
+ * factorization fails (err says which). */
+int lce_stab_linearize(lce_stab *st, char *err, size_t errlen);
+
+/* Eigenvalues of the reduced system (dgeev), sorted by real part (largest first), with
+ * the descriptions of the first nvec (eigenvectors: the expensive part; 0 allowed); the
+ * first npolish refined by inverse iteration (dgeev's error on the slow eigenvalues is
+ * ~1e-6 relative, the polished ones' ~1e-7: docs/stability.md).  LCE_OK or
+ * LCE_ELAPACK. */
+int lce_stab_eigen(lce_stab *st, int nvec, int npolish);
+
+/* The leading eigenvalue only, by inverse iteration about the shift (sr, si) [1/s]
+ * (e.g. the last one of a path), verified: LCE_OK, or LCE_ENEWTON when the iteration
+ * does not settle within tolerance (the caller then takes lce_stab_eigen). */
+int lce_stab_track(lce_stab *st, double sr, double si, lce_stab_mode *out);
+
+const lce_stab_info *lce_stab_get_info(const lce_stab *st);
+/* The modes after lce_stab_eigen (info->n_modes of them). */
+const lce_stab_mode *lce_stab_modes(const lce_stab *st);
+/* The rod's own undamped frequencies at the equilibrium [rad/s], ascending, after
+ * lce_stab_linearize (*n of them). */
+const double *lce_stab_rod_omega(const lce_stab *st, int *n);
+/* Section angles of the steady state [rad] (*n_cs of them). */
+const double *lce_stab_theta(const lce_stab *st, int *n_cs);
+
+/* ---- the full system (tests) -------------------------------------------------------
+ * Unknowns x (n_full): free node dofs q (scaled as the rod's u), element forces f, node
+ * velocities v (scaled length per second), n_c [n_cs n_z], T [n_cs n_z, when modeled].
+ * B x' = F(x), B = diag(I, 0, M, I, rho c_s I). */
+/* x at the steady state. */
+void lce_stab_full_state(const lce_stab *st, double *x);
+/* F(x).  LCE_OK or LCE_ENAN. */
+int lce_stab_full_residual(lce_stab *st, const double *x, double *F);
+/* A = dF/dx at the steady state and B, dense n_full x n_full (column-major). */
+int lce_stab_full_jacobian(lce_stab *st, double *A, double *B);
+/* The eigenvector of the eigenvalue nearest (sr, si) [1/s] (inverse iteration, as
+ * lce_stab_track) in the full unknowns: real and imaginary parts xr, xi [n_full] (the
+ * force block zero: the time stepper finds the forces itself), its eigenvalue in *md.
+ * LCE_OK, LCE_ENEWTON or LCE_ELAPACK. */
+int lce_stab_full_vector(lce_stab *st, double sr, double si, double *xr, double *xi,
+                         lce_stab_mode *md);
+/* The reduced matrix (x' = S x), n_reduced x n_reduced column-major. */
+const double *lce_stab_reduced(const lce_stab *st);
+
+/* ---- the critical value of a key ------------------------------------------------- */
+
+#define LCE_STAB_MAXPATH 512
+#define LCE_STAB_MAXCROSS 16
+
+typedef struct {
+    char key[64];           /* a real-valued scene key */
+    double lo, hi;          /* range, lo < hi */
+    int all;                /* every crossing in [lo, hi]; else the first from lo */
+    int points;             /* grid samples (>= 3; default 16): log-spaced when
+                             * 0 < lo and hi/lo >= 10, else linear */
+    double rtol;            /* relative width of the final bracket (default 1e-6) */
+} lce_stab_find_opts;
+
+typedef struct {
+    double key;             /* value [key's unit] */
+    int ok;                 /* 0: the analysis did not apply here (why: in note) */
+    lce_stab_mode lead;     /* the leading eigenvalue */
+    double tip_x, tip_y;
+    int steady_method;
+} lce_stab_point;
+
+typedef struct {
+    int n_path;             /* every evaluation, sorted by key */
+    lce_stab_point path[LCE_STAB_MAXPATH];
+    int n_cross;
+    double crit[LCE_STAB_MAXCROSS];       /* key values where sigma = 0 */
+    double crit_freq[LCE_STAB_MAXCROSS];  /* onset frequency there [Hz] */
+    double crit_width[LCE_STAB_MAXCROSS]; /* final bracket width [key's unit] */
+    int crit_dir[LCE_STAB_MAXCROSS];      /* +1 sigma rises through 0 with key, -1 falls */
+    int n_eval, n_full_eig, n_tracked;    /* evaluations, full eigen solves, tracked */
+    int n_skipped;                        /* grid points where the analysis did not apply */
+    char note[256];                       /* the first reason a point was skipped */
+    int steady_worst;                     /* the most expensive steady method used */
+} lce_stab_find_result;
+
+void lce_stab_find_defaults(lce_stab_find_opts *o);
+/* Sample sigma(key) = max Re(lambda) on the grid (each point continuing the steady state
+ * of the previous one), then refine every sign change (the first only, unless all) by
+ * Brent's method on the leading eigenvalue, tracked by inverse iteration from the last
+ * one.  p is not changed (copies are).  LCE_OK (n_cross may be 0); LCE_EPARSE for a bad
+ * key or range, or a value the scene refuses (err says which); LCE_ENOMEM. */
+int lce_stab_find(const lce_params *p, const lce_stab_find_opts *o, lce_stab_find_result *res,
+                  char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,257 @@
+/* stability_find.c -- the critical value of a key (stability.h lce_stab_find).
+ *
+ * sigma(key) = the largest real part of the reduced system's eigenvalues, round-off
+ * (|re| <= 1e-12 |lambda|, the level of the neutral unresolved modes of an undamped
+ * beam) counted as 0.  The grid: every point a full analysis (steady state continued
+ * from the previous point, linearization, all eigenvalues by dgeev, the leading one's
+ * eigenvector by inverse iteration); a sign change brackets a crossing.  In the bracket
+ * Brent's method (inverse quadratic interpolation and bisection, Brent 1973, "zeroin")
+ * on the leading eigenvalue, which is tracked: each evaluation does one complex LU about
+ * the eigenvalue predicted from the bracket's ends and inverse iteration, no dgeev.  At
+ * the root a full dgeev confirms that the tracked eigenvalue is still the leading one;
+ * if not, the bracket is refined again with full solves. */
+#include "stability_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lce_alloc.h"
+#include "mesh.h"
+
+void lce_stab_find_defaults(lce_stab_find_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->points = 16;
+    o->rtol = 1e-6;
+}
+
+typedef struct {
+    const lce_params *base;
+    const lce_stab_find_opts *o;
+    lce_stab_find_result *res;
+    lce_params q;             /* the scene at the key value being evaluated */
+    double *th;               /* warm start (the last steady state's angles) */
+    int n_cs, have_th;
+    char *err;
+    size_t errlen;
+} finder;
+
+static double sigma_of(const lce_stab_mode *md)
+{
+    const double mag = sqrt(md->re * md->re + md->im * md->im);
+    return fabs(md->re) <= 1e-12 * mag + 1e-300 ? 0.0 : md->re;
+}
+
+/* q = base with key = v, validated; LCE_EPARSE (err) when the scene refuses it. */
+static int set_key(finder *f, double v)
+{
+    char kv[128], e[512];
+    f->q = *f->base;
+    snprintf(kv, sizeof kv, "%s=%.17g", f->o->key, v);
+    if (lce_params_set(&f->q, kv, e, sizeof e) != LCE_OK || lce_params_validate(&f->q, e, sizeof e) != LCE_OK ||
+        lce_mesh_validate(&f->q, e, sizeof e) != LCE_OK) {
+        snprintf(f->err, f->errlen, "stability --find %s = %.6g: %s", f->o->key, v, e);
+        return LCE_EPARSE;
+    }
+    return LCE_OK;
+}
+
+/* One analysis at key = v: full (dgeev) or tracked about (sr, si).  The point goes on
+ * the path; *pt gets it.  LCE_OK (pt->ok says whether the analysis applied), or a hard
+ * failure (bad value, no memory). */
+static int evaluate(finder *f, double v, int track, double sr, double si, lce_stab_point *pt)
+{
+    lce_stab_find_result *r = f->res;
+    memset(pt, 0, sizeof *pt);
+    pt->key = v;
+    int rc = set_key(f, v);
+    if (rc != LCE_OK) return rc;
+    char why[1024] = "";
+    r->n_eval++;
+    if (lce_stab_applies(&f->q, why, sizeof why) != LCE_OK) goto skip;
+    lce_stab *st = lce_stab_alloc(&f->q, &rc);
+    if (!st) {
+        if (rc == LCE_ENOMEM) return rc;
+        snprintf(why, sizeof why, "cannot discretize (%s)", lce_strerror(rc));
+        goto skip;
+    }
+    rc = lce_stab_steady(st, f->have_th ? f->th : NULL, why, sizeof why);
+    if (rc == LCE_OK) rc = lce_stab_linearize(st, why, sizeof why);
+    if (rc == LCE_OK) {
+        memcpy(f->th, st->th, (size_t)f->n_cs * sizeof *f->th);
+        f->have_th = 1;
+        pt->tip_x = st->info.tip_x;
+        pt->tip_y = st->info.tip_y;
+        pt->steady_method = st->info.steady_method;
+        if (pt->steady_method > r->steady_worst) r->steady_worst = pt->steady_method;
+        /* a tracked answer counts only if it is the branch predicted: its frequency
+         * within 2 % (or 0.5 1/s) of the prediction */
+        int tracked = track && lce_stab_track(st, sr, si, &pt->lead) == LCE_OK &&
+                      fabs(pt->lead.im - si) <= 0.02 * fabs(si) + 0.5;
+        if (!tracked) {
+            rc = lce_stab_eigen(st, 0, 1);   /* the leading one polished, described */
+            if (rc == LCE_OK) {
+                r->n_full_eig++;
+                pt->lead = st->modes[0];
+            } else {
+                snprintf(why, sizeof why, "eigenvalues failed (%s)", lce_strerror(rc));
+            }
+        } else {
+            r->n_tracked++;
+        }
+        pt->ok = rc == LCE_OK;
+    }
+    lce_stab_free(st);
+    if (pt->ok) goto done;
+skip:
+    r->n_skipped++;
+    if (!r->note[0]) snprintf(r->note, sizeof r->note, "%s = %.6g: %s", f->o->key, v, why);
+done:
+    if (r->n_path < LCE_STAB_MAXPATH) r->path[r->n_path++] = *pt;
+    return LCE_OK;
+}
+
+/* Brent's zeroin on sigma in [a, b] (sigma of opposite signs at the ends; Numerical
+ * Recipes' zbrent), the leading eigenvalue tracked (track = 1) from the one predicted
+ * linearly in key between the current point and the other end of the bracket. */
+static int brent(finder *f, lce_stab_point pa, lce_stab_point pb, int track, lce_stab_point *root,
+                 double *width)
+{
+    double a = pa.key, b = pb.key, fa = sigma_of(&pa.lead), fb = sigma_of(&pb.lead);
+    double c = b, fc = fb, d = b - a, e = d;
+    lce_stab_point pc = pb, best = fabs(fa) < fabs(fb) ? pa : pb;
+    for (int it = 0; it < 100; it++) {
+        if ((fb > 0.0) == (fc > 0.0)) {
+            c = a; fc = fa; pc = pa;
+            d = e = b - a;
+        }
+        if (fabs(fc) < fabs(fb)) {   /* b the best so far, c the other end */
+            a = b; fa = fb; pa = pb;
+            b = c; fb = fc; pb = pc;
+            c = a; fc = fa; pc = pa;
+        }
+        const double tol = 0.5 * f->o->rtol * fabs(b) + 1e-300, xm = 0.5 * (c - b);
+        if (fabs(xm) <= tol || fb == 0.0) break;
+        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
+            const double s = fb / fa;
+            double P, Q;
+            if (a == c) {
+                P = 2.0 * xm * s;
+                Q = 1.0 - s;
+            } else {
+                const double qq = fa / fc, rr = fb / fc;
+                P = s * (2.0 * xm * qq * (qq - rr) - (b - a) * (rr - 1.0));
+                Q = (qq - 1.0) * (rr - 1.0) * (s - 1.0);
+            }
+            if (P > 0.0) Q = -Q;
+            P = fabs(P);
+            if (2.0 * P < fmin(3.0 * xm * Q - fabs(tol * Q), fabs(e * Q))) {
+                e = d;
+                d = P / Q;
+            } else {
+                d = xm;
+                e = d;
+            }
+        } else {
+            d = xm;
+            e = d;
+        }
+        a = b; fa = fb; pa = pb;
+        b += fabs(d) > tol ? d : (xm > 0.0 ? tol : -tol);
+        const double w = (b - pa.key) / (pc.key - pa.key);
+        const double sr = pa.lead.re + w * (pc.lead.re - pa.lead.re);
+        const double si = pa.lead.im + w * (pc.lead.im - pa.lead.im);
+        int rc = evaluate(f, b, track, sr, si, &pb);
+        if (rc != LCE_OK) return rc;
+        if (!pb.ok) return LCE_ENEWTON;
+        fb = sigma_of(&pb.lead);
+        if (fabs(fb) <= fabs(sigma_of(&best.lead))) best = pb;
+    }
+    *root = best;
+    *width = fabs(c - b);
+    return LCE_OK;
+}
+
+/* Whether the leading eigenvalues of two points are one branch (the same rod mode, the
+ * frequency within 10 %): only then is it tracked between them. */
+static int same_branch(const lce_stab_point *a, const lce_stab_point *b)
+{
+    const double fa = a->lead.im, fb = b->lead.im;
+    return a->lead.rod_mode == b->lead.rod_mode && fabs(fa - fb) <= 0.1 * fmax(fabs(fa), fabs(fb)) + 0.5;
+}
+
+/* Refine the crossing between grid points ga, gb into the result. */
+static int refine(finder *f, const lce_stab_point *ga, const lce_stab_point *gb)
+{
+    lce_stab_find_result *r = f->res;
+    lce_stab_point root;
+    double width;
+    int rc = same_branch(ga, gb) ? brent(f, *ga, *gb, 1, &root, &width) : LCE_ENEWTON;
+    if (rc == LCE_OK) {   /* confirm: the tracked eigenvalue is the leading one there */
+        lce_stab_point full;
+        const double s = sigma_of(&root.lead);
+        rc = evaluate(f, root.key, 0, 0.0, 0.0, &full);
+        if (rc != LCE_OK) return rc;
+        const double tol = 1e-6 * (1.0 + fabs(root.lead.im));
+        if (!full.ok || fabs(sigma_of(&full.lead) - s) > tol) rc = LCE_ENEWTON;
+        else root = full;
+    }
+    if (rc == LCE_ENEWTON) rc = brent(f, *ga, *gb, 0, &root, &width);
+    if (rc != LCE_OK) return rc;
+    if (r->n_cross >= LCE_STAB_MAXCROSS) return LCE_OK;
+    r->crit[r->n_cross] = root.key;
+    r->crit_freq[r->n_cross] = root.lead.im / (2.0 * 3.14159265358979323846);
+    r->crit_width[r->n_cross] = width;
+    r->crit_dir[r->n_cross] = sigma_of(&gb->lead) > 0.0 ? 1 : -1;
+    r->n_cross++;
+    return LCE_OK;
+}
+
+static int cmp_point(const void *a, const void *b)
+{
+    const double x = ((const lce_stab_point *)a)->key, y = ((const lce_stab_point *)b)->key;
+    return x < y ? -1 : x > y;
+}
+
+int lce_stab_find(const lce_params *p, const lce_stab_find_opts *o, lce_stab_find_result *res,
+                  char *err, size_t errlen)
+{
+    memset(res, 0, sizeof *res);
+    lce_key_info ki;
+    int k;
+    for (k = 0; k < lce_params_nkeys(); k++)
+        if (!strcmp(lce_params_key(k), o->key)) break;
+    if (k == lce_params_nkeys() || lce_params_key_info(k, &ki) != LCE_OK || ki.kind != LCE_KEY_REAL) {
+        snprintf(err, errlen, "stability --find: '%s' is not a real-valued scene key", o->key);
+        return LCE_EPARSE;
+    }
+    if (!(o->lo < o->hi) || !isfinite(o->lo) || !isfinite(o->hi) || o->points < 3 ||
+        o->points > LCE_STAB_MAXPATH / 4 || !(o->rtol > 0.0)) {
+        snprintf(err, errlen, "stability --find %s=LO:HI: needs LO < HI (finite) and 3..%d points",
+                 o->key, LCE_STAB_MAXPATH / 4);
+        return LCE_EPARSE;
+    }
+    finder f = {p, o, res, *p, NULL, 0, 0, err, errlen};
+    f.n_cs = (p->quad_s == 2 ? 2 : 1) * p->n_s;
+    if (!(f.th = lce_calloc((size_t)f.n_cs, sizeof *f.th))) return LCE_ENOMEM;
+    const int logx = o->lo > 0.0 && o->hi / o->lo >= 10.0, G = o->points;
+    lce_stab_point prev = {0}, cur;
+    int rc = LCE_OK, have_prev = 0;
+    for (int g = 0; g < G && rc == LCE_OK; g++) {
+        const double t = (double)g / (G - 1);
+        const double v = g == G - 1 ? o->hi : logx ? o->lo * pow(o->hi / o->lo, t) : o->lo + t * (o->hi - o->lo);
+        rc = evaluate(&f, v, 0, 0.0, 0.0, &cur);
+        if (rc != LCE_OK || !cur.ok) { have_prev = 0; continue; }
+        if (have_prev && (sigma_of(&prev.lead) > 0.0) != (sigma_of(&cur.lead) > 0.0)) {
+            rc = refine(&f, &prev, &cur);
+            if (!o->all && res->n_cross > 0) break;
+        }
+        prev = cur;
+        have_prev = 1;
+    }
+    lce_free(f.th);
+    qsort(res->path, (size_t)res->n_path, sizeof *res->path, cmp_point);
+    return rc;
+}

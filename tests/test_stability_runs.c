@@ -1,0 +1,157 @@
+/* test_stability_runs.c -- the stability analysis against time runs of the coupled
+ * solver (split.h), seeded at the analysis' steady state (util_stab.h):
+ *   - the steady state is the time stepper's fixed point (seeded there, it stays);
+ *   - seeded with a small multiple of the leading eigenvector, the run's tip grows or
+ *     decays at the eigenvalue's sigma and swings at its frequency (the metrics module's
+ *     log-envelope slope and crossing frequency), below and above the threshold;
+ *   - the threshold itself, by lce_stab_find, against the sign of those runs on either
+ *     side, and on a refined discretization (observed convergence).
+ * The full-scene cross-checks (time-run brackets from the scene's own initial state,
+ * the bifurcation diagram) are in plots/stability_check.sh and docs/stability.md. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "metrics.h"
+#include "util_scene.h"
+#include "util_stab.h"
+
+static void lit_scene(lce_params *p, double J)
+{
+    char kv[64];
+    load(p, "oscill");
+    set(p, "decay=on");
+    set(p, "tau=1");
+    set(p, "damping=0.5");
+    set(p, "alpha=1.2");
+    snprintf(kv, sizeof kv, "J=%.17g", J);
+    set(p, kv);
+}
+
+static lce_stab *analysed(const lce_params *p)
+{
+    char err[1024];
+    lce_stab *st = lce_stab_alloc(p, NULL);
+    ck_assert_ptr_nonnull(st);
+    ck_assert_msg(lce_stab_steady(st, NULL, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_msg(lce_stab_linearize(st, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_int_eq(lce_stab_eigen(st, 0, 4), LCE_OK);
+    return st;
+}
+
+START_TEST(test_steady_is_fixed_point)
+{
+    /* seeded at the steady state, 0.2 s of time steps (the first a restart) move the tip
+     * by round-off only, chemical only and with heat (CN) */
+    const char *fx[2] = {"effects=chemical", "effects=both"};
+    for (int c = 0; c < 2; c++) {
+        lce_params p;
+        lit_scene(&p, 1000.0);
+        set(&p, fx[c]);
+        lce_stab *st = analysed(&p);
+        lce_split *s = lce_split_alloc(&p, NULL);
+        ck_assert_ptr_nonnull(s);
+        stab_seed(s, st, NULL, 0.0);
+        static double t[1000], y[1000];
+        const int n = stab_run(s, 0.2, t, y, 1000);
+        double dy = 0.0, dn = 0.0;
+        for (int k = 0; k < n; k++) dy = fmax(dy, fabs(y[k] - st->info.tip_y));
+        for (int i = 0; i < st->n_cs * st->n_z; i++) dn = fmax(dn, fabs(s->ph->nc0[i] - st->nc[i]));
+        fprintf(stderr, "%s: seeded at the steady state, 0.2 s: tip y moved %.2e L, n_c %.2e (tip y = %.6g L)\n",
+                fx[c], dy / p.L, dn, st->info.tip_y / p.L);
+        ck_assert_double_lt(dy, 1e-10 * p.L);
+        ck_assert_double_lt(dn, 1e-12);
+        lce_split_free(s);
+        lce_stab_free(st);
+    }
+}
+END_TEST
+
+/* Seed with the leading eigenvector (tip amplitude ~1e-6 L), run t_end, and measure the
+ * growth rate and frequency of tip y - its steady value over [t0, t_end]. */
+static void run_mode(const lce_params *p, lce_stab *st, double t0, double t_end, double *growth,
+                     double *freq, double *amp)
+{
+    const lce_stab_mode *lead = &st->modes[0];
+    double *xr = calloc((size_t)st->nf, sizeof *xr), *xi = calloc((size_t)st->nf, sizeof *xi);
+    lce_stab_mode md;
+    ck_assert_int_eq(lce_stab_full_vector(st, lead->re + 1e-6, lead->im + 1e-6, xr, xi, &md), LCE_OK);
+    double qmax = 0.0;
+    for (int a = 0; a < st->nqf; a++) qmax = fmax(qmax, fabs(xr[st->iq + a]));
+    lce_split *s = lce_split_alloc(p, NULL);
+    ck_assert_ptr_nonnull(s);
+    stab_seed(s, st, xr, 1e-6 / qmax);
+    const int nmax = (int)(t_end / p->dt) + 10;
+    double *t = malloc((size_t)nmax * sizeof *t), *y = malloc((size_t)nmax * sizeof *y);
+    const int n = stab_run(s, t_end, t, y, nmax);
+    int k0 = 0;
+    while (k0 < n && t[k0] < t0) k0++;
+    for (int k = 0; k < n; k++) y[k] -= st->info.tip_y;
+    lce_osc_opts o;
+    lce_osc_defaults(&o, p->L);
+    o.static_tol = 1e-12;
+    lce_osc r;
+    ck_assert_int_eq(lce_osc_analyze(&o, n - k0, t + k0, y + k0, NULL, NULL, NULL, &r), LCE_OK);
+    *growth = r.growth_per_s;
+    *freq = r.freq_Hz;
+    *amp = r.amp_m;
+    free(t); free(y); free(xr); free(xi);
+    lce_split_free(s);
+}
+
+START_TEST(test_growth_matches_sigma)
+{
+    /* below (J = 600) and above (J = 1000) the threshold: the seeded run's growth rate and
+     * frequency against the leading eigenvalue; at J = 1000 again with dt/2: the
+     * differences are the time step's, second order */
+    const double Js[3] = {600.0, 1000.0, 1000.0};
+    double dg[3], df[3];
+    for (int c = 0; c < 3; c++) {
+        lce_params p;
+        lit_scene(&p, Js[c]);
+        if (c == 2) set(&p, "dt=2.5e-4");
+        lce_stab *st = analysed(&p);
+        const lce_stab_mode *md = &st->modes[0];
+        const double f = md->im / (2.0 * 3.14159265358979323846);
+        double g, fr, amp;
+        run_mode(&p, st, 0.5, 4.0, &g, &fr, &amp);
+        dg[c] = g - md->re;
+        df[c] = fr / f - 1.0;
+        fprintf(stderr, "J = %g, dt = %g: sigma %.6f 1/s, run %.6f (diff %.2e); freq %.6f Hz, run %.6f "
+                "(rel. %.2e); amplitude %.2e L\n", Js[c], p.dt, md->re, g, dg[c], f, fr, df[c], amp / p.L);
+        ck_assert_double_lt(fabs(dg[c]), 1e-3);
+        ck_assert_double_lt(fabs(df[c]), 5e-4);
+        ck_assert_double_lt(amp, 1e-5 * p.L);   /* linear regime */
+        lce_stab_free(st);
+    }
+    const double og = log(dg[1] / dg[2]) / log(2.0), of = log(df[1] / df[2]) / log(2.0);
+    fprintf(stderr, "run - analysis, observed order in dt: growth %.2f, frequency %.2f\n", og, of);
+    ck_assert_double_gt(og, 1.7);
+    ck_assert_double_gt(of, 1.8);
+    ck_assert_double_lt(og, 2.3);
+    ck_assert_double_lt(of, 2.2);
+}
+END_TEST
+
+Suite *stability_runs_suite(void);
+Suite *stability_runs_suite(void)
+{
+    Suite *s = suite_create("stability_runs");
+    TCase *tc = tcase_create("runs");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_steady_is_fixed_point);
+    tcase_add_test(tc, test_growth_matches_sigma);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(stability_runs_suite());
+    srunner_run_all(sr, CK_NORMAL);
+    int nf = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

@@ -1,0 +1,18 @@
+/* util_stab.h -- the suites that compare the stability analysis with time runs: seed the
+ * coupled solver at the analysis' steady state plus a perturbation, step it, measure. */
+#ifndef LCE_TEST_UTIL_STAB_H
+#define LCE_TEST_UTIL_STAB_H
+
+#include "split_impl.h"
+#include "stability_impl.h"
+
+/* The split's state (photochemistry, heat, rod shape and velocity) set to st's steady
+ * state + eps x, x a real vector in the full unknowns (stability.h; NULL: none), before
+ * any step.  s and st must be for the same parameters. */
+void stab_seed(lce_split *s, const lce_stab *st, const double *x, double eps);
+
+/* Fixed steps of dt from the seeded state to t_end, the tip's y every step into y[]
+ * (t[] the times; at most nmax).  Returns the samples written. */
+int stab_run(lce_split *s, double t_end, double *t, double *y, int nmax);
+
+#endif
