@@ -26,7 +26,7 @@ ifneq ($(filter asan,$(MAKECMDGOALS)),)
 endif
 
 # main*.c are the program (they print and exit); the rest is the library
-MAINSRC  := src/main.c src/main_sweep.c src/main_continue.c
+MAINSRC  := src/main.c src/main_sweep.c src/main_continue.c src/main_stability.c
 SRC      := $(filter-out $(MAINSRC),$(wildcard src/*.c))
 SCENES   := $(sort $(wildcard data/*.scene))
 GEN      := $(BUILD)/gen/scenes.c $(BUILD)/gen/version.c

@@ -6,6 +6,8 @@
  *   lcebeam keys [--markdown] [KEY]...
  *   lcebeam sweep SPEC [--out DIR] [--jobs N] [--engine serial|parallel|slurm] ...
  *   lcebeam collect DIR                      (both in main_sweep.c)
+ *   lcebeam stability SCENE [--set key=value]... [--find KEY=LO:HI] [--find-all]
+ *                 [--points N] [--out DIR] [--force]      (main_stability.c)
  *   lcebeam --help | --version
  *
  * Every message is one line starting "lcebeam: ".  Exit status: 0 success, 1 output
@@ -29,7 +31,6 @@
 #include "output.h"
 #include "params.h"
 #include "split.h"
-
 
 static volatile sig_atomic_t g_stop = 0; /* the signal that asked the run to end */
 
@@ -60,6 +61,8 @@ static void usage(FILE *f)
           "       lcebeam sweep SPEC [--out DIR] [--jobs N] [--engine serial|parallel|slurm]\n"
           "                     [--yes] [--no-submit] [--wait] [--batch N] [--sshloginfile F]\n"
           "       lcebeam collect DIR\n"
+          "       lcebeam stability SCENE [--set key=value]... [--find KEY=LO:HI] [--find-all]\n"
+          "                     [--points N] [--out DIR] [--force]\n"
           "       lcebeam --help | --version\n"
           "\n"
           "run      simulate the scene; writes history.tsv, summary.tsv (and shapes.tsv,\n"
@@ -73,6 +76,11 @@ static void usage(FILE *f)
           "         DIR/points/ID (default DIR out/SPECNAME); DIR/sweep.tsv has a row per\n"
           "         point; the same command again resumes (complete points are kept)\n"
           "collect  rewrite DIR/sweep.tsv from the points (e.g. while a Slurm job runs)\n"
+          "stability  the steady lit equilibrium, the eigenvalues of the system linearized\n"
+          "         about it (DIR/stability.tsv: sigma [1/s], freq [Hz], mode); with --find\n"
+          "         the value of KEY in [LO, HI] where the leading pair crosses sigma = 0\n"
+          "         (summary.tsv critical_KEY, critical_freq_Hz; --find-all: every one);\n"
+          "         default DIR out/NAME-stability[-HASH]\n"
           "--force  replace a complete run in DIR; the old files stay until the new run\n"
           "         completes\n"
           "--continue DIR  extend the run in DIR from its checkpoint (only t_end, dt_out and\n"
@@ -97,13 +105,6 @@ static void progress(void *ctx, double t, double t_end, long steps, double wall)
 
 /* ---- the scene and its options ----------------------------------------------------- */
 
-typedef struct {
-    const char *out;     /* --out, or NULL */
-    int force;
-    int nset;            /* --set arguments given */
-    double ckpt_every;   /* --checkpoint-every SECONDS, or -1 */
-} run_opts;
-
 int parse_seconds(const char *opt, const char *arg, double *v)
 {
     char *end = NULL;
@@ -116,13 +117,15 @@ int parse_seconds(const char *opt, const char *arg, double *v)
     return 0;
 }
 
-/* Read argv[2] and the options after it into p (base: the scene as read, before --set).
- * Returns 0, or the exit status after saying why. */
-static int load_scene(int argc, char **argv, int is_run, lce_params *p, lce_params *base, run_opts *o)
+/* Read argv[2] and the options after it into p (base: the scene as read, before --set);
+ * main_cli.h.  Returns 0, or the exit status after saying why. */
+int load_scene(int argc, char **argv, int is_run, lce_params *p, lce_params *base, run_opts *o,
+               scene_opt_fn extra, void *ctx)
 {
     char err[1024];
     memset(o, 0, sizeof *o);
     o->ckpt_every = -1;
+    int used;
     lce_params_defaults(p);
     if (lce_params_read_file(p, argv[2], err, sizeof err) != LCE_OK) { msg("%s", err); return EXIT_INPUT; }
     *base = *p;
@@ -138,9 +141,12 @@ static int load_scene(int argc, char **argv, int is_run, lce_params *p, lce_para
             o->out = argv[++i];
         } else if (is_run && !strcmp(argv[i], "--force")) {
             o->force = 1;
-        } else if (is_run && !strcmp(argv[i], "--checkpoint-every")) {
+        } else if (is_run == 1 && !strcmp(argv[i], "--checkpoint-every")) {
             if (parse_seconds(argv[i], i + 1 < argc ? argv[i + 1] : NULL, &o->ckpt_every)) return EXIT_INPUT;
             i++;
+        } else if (extra && (used = extra(argc, argv, i, ctx)) != 0) {
+            if (used < 0) return -used;
+            i += used - 1;
         } else {
             msg("unknown argument '%s' (try --help)", argv[i]);
             return EXIT_INPUT;
@@ -160,7 +166,7 @@ static int load_scene(int argc, char **argv, int is_run, lce_params *p, lce_para
 /* out/NAME for the scene as it is; out/NAME-HASH when the settings differ from it, HASH
  * the FNV-1a hash of the "key=value" lines that differ (in key-table order), so that
  * the same settings find the same folder and any other ones another. */
-static void default_dir(const lce_params *p, const lce_params *base, char *dir, size_t len)
+void default_dir(const lce_params *p, const lce_params *base, char *dir, size_t len)
 {
     unsigned h = 2166136261u;
     int differ = 0;
@@ -203,8 +209,8 @@ static void command_line(int argc, char **argv, char *buf, size_t len)
 }
 
 /* summary.tsv's first lines: what ran, where, when, which build, which scene. */
-static int provenance(char *buf, size_t len, int argc, char **argv, const lce_params *p, const char *run_id,
-                      time_t start)
+int provenance(char *buf, size_t len, int argc, char **argv, const lce_params *p, const char *run_id,
+               time_t start)
 {
     char cmd[4096], host[256] = "unknown", when[32], cwd[4096] = "unknown";
     command_line(argc, argv, cmd, sizeof cmd);
@@ -370,6 +376,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "sweep")) return cmd_sweep(argc, argv);
     if (!strcmp(cmd, "collect")) return cmd_collect(argc, argv);
     if (!strcmp(cmd, "sweep-task")) return cmd_sweep_task(argc, argv);
+    if (!strcmp(cmd, "stability")) return cmd_stability(argc, argv);
     int is_run = !strcmp(cmd, "run"), is_params = !strcmp(cmd, "params");
     /* from the start: a signal before the time loop ends the run at its first step, with
      * the partial files of a run interrupted there, instead of killing it unannounced */
@@ -385,7 +392,7 @@ int main(int argc, char **argv)
     }
     static lce_params p, base;
     run_opts o;
-    int st = load_scene(argc, argv, is_run, &p, &base, &o);
+    int st = load_scene(argc, argv, is_run, &p, &base, &o, NULL, NULL);
     if (st) return st;
     return is_params ? cmd_params(&p) : cmd_run(argc, argv, &p, &base, &o);
 }

@@ -1,0 +1,280 @@
+/* main_stability.c -- `lcebeam stability` (part of main: it prints and returns exit
+ * statuses; the work is in the stability module, stability.h).
+ *
+ *   lcebeam stability SCENE [--set key=value]... [--find KEY=LO:HI] [--find-all]
+ *                   [--points N] [--out DIR] [--force]
+ *
+ * DIR (default out/NAME-stability, or out/NAME-HASH-stability when --set changes the
+ * scene) is a run folder like a run's (output.h: locked, committed whole):
+ *   stability.tsv  without --find: every eigenvalue of the linearized system (pairs
+ *                  once), largest growth rate first; with --find: the path, one row per
+ *                  value of KEY analysed, its leading eigenvalue;
+ *   summary.tsv    provenance, every parameter, the steady state and how it was found,
+ *                  the leading eigenvalue; with --find: critical_KEY, critical_freq_Hz
+ *                  (and _2, _3, ... for further crossings with --find-all).
+ * Exit status: 0 done, 1 output not written, 2 bad input or the analysis does not apply
+ * (no steady lit equilibrium: decay = off, pulsed light, quasi-static; grazing light at
+ * the equilibrium), 3 no steady state found, 75 DIR in use by another run.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "lce_error.h"
+#include "main_cli.h"
+#include "output.h"
+#include "stability.h"
+
+typedef struct {
+    int find, all, points;
+    char key[64];
+    double lo, hi;
+} stab_opts;
+
+/* --find KEY=LO:HI, --find-all, --points N */
+static int stab_option(int argc, char **argv, int i, void *ctx)
+{
+    stab_opts *o = ctx;
+    if (!strcmp(argv[i], "--find-all")) {
+        o->all = 1;
+        return 1;
+    }
+    if (!strcmp(argv[i], "--find") || !strcmp(argv[i], "--points")) {
+        if (i + 1 >= argc) { msg("%s: missing value", argv[i]); return -EXIT_INPUT; }
+        const char *v = argv[i + 1];
+        char *end;
+        if (!strcmp(argv[i], "--points")) {
+            long n = strtol(v, &end, 10);
+            if (*end || n < 3 || n > 128) { msg("--points: '%s' is not a count in 3..128", v); return -EXIT_INPUT; }
+            o->points = (int)n;
+            return 2;
+        }
+        const char *eq = strchr(v, '='), *colon = eq ? strchr(eq, ':') : NULL;
+        if (!eq || !colon || eq == v || (size_t)(eq - v) >= sizeof o->key) {
+            msg("--find: '%s' is not KEY=LO:HI", v);
+            return -EXIT_INPUT;
+        }
+        memcpy(o->key, v, (size_t)(eq - v));
+        o->key[eq - v] = '\0';
+        o->lo = strtod(eq + 1, &end);
+        if (end != colon) { msg("--find: '%s': LO is not a number", v); return -EXIT_INPUT; }
+        o->hi = strtod(colon + 1, &end);
+        if (*end || colon[1] == '\0') { msg("--find: '%s': HI is not a number", v); return -EXIT_INPUT; }
+        if (!(o->lo < o->hi) || !isfinite(o->lo) || !isfinite(o->hi)) {
+            msg("--find: '%s': needs LO < HI", v);
+            return -EXIT_INPUT;
+        }
+        o->find = 1;
+        return 2;
+    }
+    return 0;
+}
+
+static void put(char *buf, size_t len, size_t *o, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+static void put(char *buf, size_t len, size_t *o, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf + *o, *o < len ? len - *o : 0, fmt, ap);
+    va_end(ap);
+    if (n > 0) *o += (size_t)n;
+}
+
+static double cpu_seconds(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+           1e-6 * ru.ru_stime.tv_usec;
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static const char *steady_name(int m)
+{
+    return m == LCE_STEADY_NEWTON ? "newton" : m == LCE_STEADY_CONTINUATION ? "newton with continuation in J"
+         : m == LCE_STEADY_MARCH ? "time march of the split, then newton" : "none";
+}
+
+static void put_params(const lce_params *p, char *buf, size_t len, size_t *o)
+{
+    char v[64];
+    for (int k = 0; k < lce_params_nkeys(); k++) {
+        lce_params_format(p, k, v, sizeof v);
+        put(buf, len, o, "%s\t%s\n", lce_params_key(k), v);
+    }
+}
+
+static void put_mode(const char *pre, const lce_stab_mode *md, char *buf, size_t len, size_t *o)
+{
+    put(buf, len, o, "%s_sigma_per_s\t%.17g\n%s_freq_Hz\t%.17g\n%s_rod_mode\t%d\n", pre, md->re, pre,
+        md->im / (2.0 * 3.14159265358979323846), pre, md->rod_mode);
+    put(buf, len, o, "%s_share_rod\t%.6g\n%s_share_photo\t%.6g\n%s_share_heat\t%.6g\n", pre,
+        md->share_rod, pre, md->share_photo, pre, md->share_heat);
+}
+
+static const char *const EIG_COLS[] = {"sigma", "freq", "rod_mode", "share_rod", "share_photo",
+                                       "share_heat", "tip_x", "tip_y", "tip_theta"};
+
+/* One analysis at the scene: stability.tsv rows, summary lines.  Exit status. */
+static int analyse(const lce_params *p, lce_out *out, char *sum, size_t len, size_t *o)
+{
+    char err[2048];
+    int rc;
+    lce_stab *st = lce_stab_alloc(p, &rc);
+    if (!st) {
+        msg("cannot set up the analysis for %s (%s)", p->file, lce_strerror(rc));
+        return rc == LCE_ENOMEM ? EXIT_IO : EXIT_INPUT;
+    }
+    rc = lce_stab_steady(st, NULL, err, sizeof err);
+    if (rc != LCE_OK) { msg("%s: %s", p->file, err); lce_stab_free(st); return EXIT_SOLVER; }
+    rc = lce_stab_linearize(st, err, sizeof err);
+    if (rc == LCE_OK) rc = lce_stab_eigen(st, 1 << 30, 8);
+    if (rc != LCE_OK) {
+        msg("%s", rc == LCE_EPARSE ? err : lce_strerror(rc));
+        lce_stab_free(st);
+        return rc == LCE_EPARSE ? EXIT_INPUT : EXIT_SOLVER;
+    }
+    const lce_stab_info *in = lce_stab_get_info(st);
+    const lce_stab_mode *md = lce_stab_modes(st);
+    lce_table tb = {0};
+    rc = lce_table_open(&tb, out, "stability", 9, EIG_COLS);
+    for (int k = 0; rc == LCE_OK && k < in->n_modes; k++) {
+        double v[9] = {md[k].re, md[k].im / (2.0 * 3.14159265358979323846), md[k].rod_mode,
+                       md[k].share_rod, md[k].share_photo, md[k].share_heat, in->tip_x, in->tip_y,
+                       in->tip_theta};
+        lce_table_row(&tb, v);
+    }
+    if (lce_table_close(&tb) != LCE_OK || rc != LCE_OK) { lce_stab_free(st); return EXIT_IO; }
+    put(sum, len, o, "steady_method\t%s\n", steady_name(in->steady_method));
+    put(sum, len, o, "steady_newton_iters\t%d\nsteady_continuation_steps\t%d\nsteady_march_s\t%.9g\n",
+        in->steady_iters, in->steady_substeps, in->steady_t_march);
+    put(sum, len, o, "steady_residual_rad\t%.3g\n", in->steady_residual);
+    put(sum, len, o, "tip_x\t%.17g\ntip_y\t%.17g\ntip_theta\t%.17g\n", in->tip_x, in->tip_y, in->tip_theta);
+    put(sum, len, o, "graze_min\t%.6g\n", in->graze);
+    put(sum, len, o, "unknowns_full\t%d\nunknowns_reduced\t%d\neigenvalues\t%d\n", in->n_full,
+        in->n_reduced, in->n_modes);
+    put_mode("leading", &md[0], sum, len, o);
+    put(sum, len, o, "stable\t%s\n", md[0].re < 0.0 ? "yes" : "no");
+    int nw;
+    const double *w = lce_stab_rod_omega(st, &nw);
+    for (int k = 0; k < nw && k < 3; k++) put(sum, len, o, "rod_omega_%d_rad_s\t%.17g\n", k + 1, w[k]);
+    msg("%s: steady state by %s, tip (%.6g, %.6g) m; leading eigenvalue %.6g %+.6gi 1/s (%.6g Hz, rod "
+        "mode %d): %s", p->name, steady_name(in->steady_method), in->tip_x, in->tip_y, md[0].re, md[0].im,
+        md[0].im / (2.0 * 3.14159265358979323846), md[0].rod_mode, md[0].re < 0.0 ? "stable" : "unstable");
+    lce_stab_free(st);
+    return 0;
+}
+
+/* --find: the path into stability.tsv, the crossings into the summary.  Exit status. */
+static int find(const lce_params *p, const stab_opts *so, lce_out *out, char *sum, size_t len, size_t *o)
+{
+    static lce_stab_find_result res;
+    lce_stab_find_opts fo;
+    char err[2048];
+    lce_stab_find_defaults(&fo);
+    snprintf(fo.key, sizeof fo.key, "%s", so->key);
+    fo.lo = so->lo;
+    fo.hi = so->hi;
+    fo.all = so->all;
+    if (so->points) fo.points = so->points;
+    int rc = lce_stab_find(p, &fo, &res, err, sizeof err);
+    if (rc != LCE_OK) {
+        msg("%s", rc == LCE_EPARSE ? err : lce_strerror(rc));
+        return rc == LCE_EPARSE ? EXIT_INPUT : rc == LCE_ENOMEM ? EXIT_IO : EXIT_SOLVER;
+    }
+    const char *cols[] = {"sigma", "freq", so->key, "rod_mode", "share_rod", "share_photo",
+                          "share_heat", "tip_x", "tip_y", "steady_method"};
+    lce_table tb = {0};
+    rc = lce_table_open(&tb, out, "stability", 10, cols);
+    for (int k = 0; rc == LCE_OK && k < res.n_path; k++) {
+        const lce_stab_point *pt = &res.path[k];
+        if (!pt->ok) continue;
+        double v[10] = {pt->lead.re, pt->lead.im / (2.0 * 3.14159265358979323846), pt->key,
+                        pt->lead.rod_mode, pt->lead.share_rod, pt->lead.share_photo,
+                        pt->lead.share_heat, pt->tip_x, pt->tip_y, pt->steady_method};
+        lce_table_row(&tb, v);
+    }
+    if (lce_table_close(&tb) != LCE_OK || rc != LCE_OK) return EXIT_IO;
+    put(sum, len, o, "find_key\t%s\nfind_lo\t%.17g\nfind_hi\t%.17g\nfind_points\t%d\nfind_all\t%s\n",
+        so->key, so->lo, so->hi, fo.points, so->all ? "yes" : "no");
+    put(sum, len, o, "find_rtol\t%.3g\ncrossings\t%d\n", fo.rtol, res.n_cross);
+    for (int c = 0; c < res.n_cross; c++) {
+        char sfx[16] = "";
+        if (c) snprintf(sfx, sizeof sfx, "_%d", c + 1);
+        put(sum, len, o, "critical_%s%s\t%.17g\ncritical_freq_Hz%s\t%.17g\n", so->key, sfx, res.crit[c], sfx,
+            res.crit_freq[c]);
+        put(sum, len, o, "critical_width%s\t%.3g\ncritical_direction%s\t%s\n", sfx, res.crit_width[c], sfx,
+            res.crit_dir[c] > 0 ? "destabilizing (sigma rises through 0 with the key)"
+                                : "restabilizing (sigma falls through 0 with the key)");
+        msg("%s: sigma = 0 at %s = %.9g (frequency %.6g Hz, %s)", p->name, so->key, res.crit[c], res.crit_freq[c],
+            res.crit_dir[c] > 0 ? "destabilizing" : "restabilizing");
+    }
+    if (!res.n_cross)
+        msg("%s: no crossing of sigma = 0 for %s in [%g, %g] (%d points)", p->name, so->key, so->lo, so->hi,
+            res.n_path);
+    put(sum, len, o, "evaluations\t%d\nfull_eigensolves\t%d\ntracked_eigensolves\t%d\n", res.n_eval,
+        res.n_full_eig, res.n_tracked);
+    put(sum, len, o, "steady_method_worst\t%s\nskipped\t%d\nskip_note\t%s\n", steady_name(res.steady_worst),
+        res.n_skipped, res.note[0] ? res.note : "none");
+    if (res.n_skipped) msg("warning: %d points skipped (%s)", res.n_skipped, res.note);
+    return 0;
+}
+
+int cmd_stability(int argc, char **argv)
+{
+    if (argc < 3 || argv[2][0] == '-') {
+        msg("stability needs a scene file (try --help)");
+        return EXIT_INPUT;
+    }
+    static lce_params p, base;
+    run_opts ro;
+    stab_opts so;
+    memset(&so, 0, sizeof so);
+    int status = load_scene(argc, argv, 2, &p, &base, &ro, stab_option, &so);
+    if (status) return status;
+    if (so.all && !so.find) { msg("--find-all needs --find KEY=LO:HI"); return EXIT_INPUT; }
+    char err[2048], dir[4096];
+    if (lce_stab_applies(&p, err, sizeof err) != LCE_OK) { msg("%s", err); return EXIT_INPUT; }
+    const time_t start = time(NULL);
+    if (ro.out) snprintf(dir, sizeof dir, "%s", ro.out);
+    else {
+        default_dir(&p, &base, dir, sizeof dir - 16);
+        strcat(dir, "-stability");
+    }
+    lce_out *out = NULL;
+    lce_out_opts oo = {ro.force, NULL};
+    int rc = lce_out_open(&out, dir, &oo, err, sizeof err);
+    if (rc != LCE_OK) {
+        msg("%s", err);
+        return rc == LCE_EBUSY ? EXIT_BUSY : EXIT_IO;
+    }
+    static char sum[262144];
+    size_t o = 0;
+    int n = provenance(sum, sizeof sum, argc, argv, &p, lce_out_run_id(out), start);
+    if (n > 0) o = (size_t)n;
+    put_params(&p, sum, sizeof sum, &o);
+    const double c0 = cpu_seconds(), w0 = wall_now();
+    status = so.find ? find(&p, &so, out, sum, sizeof sum, &o) : analyse(&p, out, sum, sizeof sum, &o);
+    put(sum, sizeof sum, &o, "analysis\tlinear stability of the steady lit equilibrium (docs/stability.md)\n");
+    put(sum, sizeof sum, &o, "eigensolver\tdgeev (balanced) on the reduced ODE; --find: inverse iteration (zgetrf) in Brent's method\n");
+    put(sum, sizeof sum, &o, "cpu_s\t%.6g\nwall_s\t%.6g\n", cpu_seconds() - c0, wall_now() - w0);
+    put(sum, sizeof sum, &o, "status\t%s\n", status ? "failed" : "complete");
+    if (o >= sizeof sum) { msg("summary.tsv: text too long"); status = status ? status : EXIT_IO; }
+    if (lce_out_finish(out, sum, status == 0, err, sizeof err) != LCE_OK) {
+        msg("%s", err);
+        if (!status) status = EXIT_IO;
+    }
+    if (!status) msg("%s: output in %s", p.name, dir);
+    lce_out_close(out);
+    return status;
+}
