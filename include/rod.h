@@ -166,8 +166,10 @@ int lce_rod_eval(lce_rod *r, double dt, const double *eps_bar, const double *kap
  * R the equilibrium residual (lce_rod_eval with dt <= 0; its element rows are
  * algebraic: M = C = 0 there).  Fills, column-major N x N (N = lce_rod_n_unknowns):
  * K = dR/du at u (clamp rows identity, as the assembler leaves them), M the mass of the
- * dynamic step (consistent translational, lumped rotary; zero on clamp rows), C its
- * damping (the viscous force on the translations; zero on clamp rows), and
+ * dynamic step (consistent translational with the tip mass, lumped rotary; zero on
+ * clamp rows), C its damping (the viscous force on the translations; Kelvin-Voigt on
+ * the moment rows and, through the axial strain rate, on the element rows; zero on
+ * clamp rows), and
  * D = dR/d(eps_bar, kappa_s), N x 2 n_cs (n_cs = nq n_s): the eps_bar sections, then the
  * kappa_s sections [per 1/m], zero on clamp rows; cdir[2 n_s] the unit direction of each
  * element's chord at u.  Any of K, M, C, D, cdir may be NULL.  Whatever the inertia

@@ -1,8 +1,12 @@
 /* rod_lin.c -- the rod linearized about a state, for the stability analysis (rod.h):
  * the static Jacobian of rod_static.c (the Hessian of Pi*), the mass and damping of the
- * dynamic step (rod_ec.c: consistent translational mass, lumped rotary inertia, viscous
- * damping c on the translations), and the derivatives of the equilibrium rows by the
- * section inputs eps_bar and kappa_s (eqs. 10-11 enter through lambda and M_e).
+ * dynamic step (rod_ec.c: consistent translational mass with the tip mass in node n,
+ * lumped rotary inertia, viscous damping c on the translations, Kelvin-Voigt zeta =
+ * eta/(E t_s) on the strain rates: the moment rows get zeta (theta_b' - theta_a')/dS,
+ * and lambda = 1 + eps_bar + f.c/EA - zeta D1' gives the element rows -lambda dS c and
+ * the rotation rows -lambda dS f.c_a,b their zeta dS (c, f.c_a, f.c_b) dD1/dq), and the derivatives of the equilibrium rows by the section inputs
+ * eps_bar and kappa_s (eqs. 10-11 enter through lambda and M_e).  Dead loads (gravity,
+ * the tip force) have no derivative.
  * test_rod checks M and C against the Jacobian of the Newmark step at two step sizes
  * and K, D against finite differences of the residual. */
 #include <string.h>
@@ -32,6 +36,43 @@ static void mass_damping(const rod_priv *P, double *M, double *C)
                 if (M) M[ab[k][0] + (size_t)N * ab[k][1]] += s;
                 if (C) C[ab[k][0] + (size_t)N * ab[k][1]] += P->c * s;
             }
+        }
+    }
+}
+
+/* Kelvin-Voigt: the moment's zeta dkappa/dt in the rotation rows, the axial strain rate
+ * in the element rows (lambda = 1 + eb + f.c/EA - zeta dD1/dt, D1 = dr.c/(dS |c|^2)). */
+static void kelvin_voigt(const rod_priv *P, const double *u, double *C)
+{
+    const int N = P->N;
+    const double z = P->zeta;
+    if (!(z > 0.0)) return;
+    for (int e = 0; e < P->n; e++) {
+        const int ra = 5 * e, rb = ra + 5, ta = ra + 2, tb = rb + 2, fr = ra + 3;
+        const double ds = P->ds[e], kb = z / ds;
+        C[ta + (size_t)N * ta] += kb;
+        C[tb + (size_t)N * tb] += kb;
+        C[ta + (size_t)N * tb] -= kb;
+        C[tb + (size_t)N * ta] -= kb;
+        chord ch;
+        rod_chord(u[ta], u[tb], &ch);
+        const double dr[2] = {u[rb] - u[ra], u[rb + 1] - u[ra + 1]}, cc = dot2(ch.c, ch.c);
+        /* dD1/dq: r_a, r_b, theta_a, theta_b */
+        const double dDa = (dot2(dr, ch.ca) - 2.0 * dot2(dr, ch.c) * dot2(ch.c, ch.ca) / cc) / (ds * cc);
+        const double dDb = (dot2(dr, ch.cb) - 2.0 * dot2(dr, ch.c) * dot2(ch.c, ch.cb) / cc) / (ds * cc);
+        /* the rows where lambda appears, with their factor -dS (c_x, c_y, f.c_a, f.c_b) */
+        const double f[2] = {u[fr], u[fr + 1]};
+        const int rows[4] = {fr, fr + 1, ta, tb};
+        const double fac[4] = {ch.c[0], ch.c[1], dot2(f, ch.ca), dot2(f, ch.cb)};
+        for (int k = 0; k < 4; k++) {
+            double *row = C + rows[k];   /* row rows[k], column j at row[N j] */
+            const double w = z * ds * fac[k];
+            for (int j = 0; j < 2; j++) {
+                row[(size_t)N * (ra + j)] += -w * ch.c[j] / (ds * cc);
+                row[(size_t)N * (rb + j)] += w * ch.c[j] / (ds * cc);
+            }
+            row[(size_t)N * ta] += w * dDa;
+            row[(size_t)N * tb] += w * dDb;
         }
     }
 }
@@ -88,6 +129,7 @@ int lce_rod_linearize(lce_rod *r, const double *eps_bar, const double *kappa_s, 
                 K[i + (size_t)N * j] = *lce_band_ref(P->J, i, j);
     }
     mass_damping(P, M, C);
+    if (C) kelvin_voigt(P, u, C);
     input_rows(r, P, u, D, cdir);
     /* clamp rows (rod_finish_rows): identity in K, nothing else */
     const int nclamp = P->clamp_end ? 2 : 1;

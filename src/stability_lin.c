@@ -89,10 +89,13 @@ int lce_stab_full_residual(lce_stab *st, const double *x, double *F)
         for (int b = 0; b < st->nqf; b++) cv += IX(st->C, N, sa, st->qidx[b]) * x[st->iv + b];
         F[st->iv + a] = -R[sa] * is2 - cv / st->t_s;
     }
-    for (int e = 0; e < st->n_s; e++) {
-        F[st->ifr + 2 * e] = R[5 * e + 3];
-        F[st->ifr + 2 * e + 1] = R[5 * e + 4];
-    }
+    for (int e = 0; e < st->n_s; e++)   /* + the Kelvin-Voigt strain rate, C_f t_s v */
+        for (int d = 0; d < 2; d++) {
+            const int r = 5 * e + 3 + d;
+            double cv = 0.0;
+            for (int b = 0; b < st->nqf; b++) cv += IX(st->C, N, r, st->qidx[b]) * x[st->iv + b];
+            F[st->ifr + 2 * e + d] = R[r] + cv * st->t_s;
+        }
     for (int i = 0; i < ncs; i++) {
         double *H = st->work2 + 2 * (size_t)N + 6 * (size_t)ncs;
         lce_photo_column(p, nz, face[i], Js[i], nc + (size_t)i * nz, F + st->in + (size_t)i * nz, H,
@@ -149,10 +152,12 @@ static void rod_rows(lce_stab *st, double *A, double *B)
                     IX(A, nf, row, st->iT + i * nz + j) += sc * (de * st->ste[j] + dk * st->stk[j]);
             }
         }
-        if (a < 0) continue;
+        /* damping: node rows M v' = -C v/t_s - ..., element rows 0 = R_f + C_f t_s v (the
+         * Kelvin-Voigt strain rate; C is per scaled time) */
         for (int b = 0; b < st->nqf; b++) {
-            IX(A, nf, row, st->iv + b) += -IX(st->C, N, r, st->qidx[b]) / st->t_s;
-            IX(B, nf, row, st->iv + b) = IX(st->M, N, r, st->qidx[b]);
+            const double cv = IX(st->C, N, r, st->qidx[b]);
+            IX(A, nf, row, st->iv + b) += a >= 0 ? -cv / st->t_s : cv * st->t_s;
+            if (a >= 0) IX(B, nf, row, st->iv + b) = IX(st->M, N, r, st->qidx[b]);
         }
     }
     for (int a = 0; a < st->nqf; a++) {   /* q' = v */
@@ -263,9 +268,9 @@ static int eliminate_axial(lce_stab *st, double *A, char *err, size_t errlen)
             snprintf(err, errlen, "stability: element %d: zero axial compliance pivot", e);
             return LCE_ELAPACK;
         }
-        /* the element's p row touches no other force and no velocity (the fields: yes,
-         * through eps_bar) */
-        double off = fmax(block_max(A, nf, pe, pe + 1, st->ifr, pe), block_max(A, nf, pe, pe + 1, pe + 1, st->in));
+        /* the element's p row touches no other force (velocities: Kelvin-Voigt; the
+         * fields: through eps_bar) */
+        double off = fmax(block_max(A, nf, pe, pe + 1, st->ifr, pe), block_max(A, nf, pe, pe + 1, pe + 1, st->iv));
         if (off > 1e-9 * sc) {
             snprintf(err, errlen, "stability: element %d: axial row couples to %.3g (scale %.3g)", e, off, sc);
             return LCE_ELAPACK;

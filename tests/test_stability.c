@@ -158,6 +158,9 @@ START_TEST(test_rod_linearization)
     lce_params p;
     lit_scene(&p, "1000");
     set(&p, "gravity=9.81");
+    set(&p, "eta=1e3");
+    set(&p, "tip_mass=1e-7");
+    set(&p, "tip_force_y=-1e-7");
     char err[512];
     lce_stab *st = lce_stab_alloc(&p, NULL);
     ck_assert_ptr_nonnull(st);
@@ -196,22 +199,27 @@ START_TEST(test_rod_linearization)
     fprintf(stderr, "rod: K against differences %.2e of %.3g, D %.2e of %.3g\n", wk, kmax, wd, dmax);
     ck_assert_double_lt(wk, 1e-7 * kmax);
     ck_assert_double_lt(wd, 1e-7 * dmax);
-    /* M and C from the Newmark step's Jacobian (a dynamic rod at the same state, at rest) */
+    /* M and C from the Newmark step's Jacobian (a dynamic rod at the same state, at rest;
+     * without Kelvin-Voigt, whose step factor 1/(1 + zeta/dt) is not of the form C/dt: it
+     * is checked by the dark cantilever and the seeded runs) */
     lce_params pd = p;
+    pd.eta = 0.0;
     lce_rod *rd = lce_rod_alloc(&pd, st->S, st->n_s, NULL);
     ck_assert_ptr_nonnull(rd);
     rod_priv *P = rd->priv;
     memcpy(P->u_acc, u, (size_t)N * sizeof *u);
     memcpy(P->u, u, (size_t)N * sizeof *u);
+    ck_assert_int_eq(lce_rod_linearize(rd, eb, ks, u, NULL, M, C, NULL, NULL), LCE_OK);
     const double ts = lce_rod_time_scale(rd), dts[3] = {1e-4, 2e-4, 4e-4};
     lce_band *J[3];
     for (int k = 0; k < 3; k++) {
         J[k] = lce_band_alloc(N, KB, KB);
         ck_assert_int_eq(lce_rod_eval(rd, dts[k], eb, ks, u, R1, J[k]), LCE_OK);
     }
-    /* with a = 1/dt (scaled): J = 2 M a^2 + C a + S; from three a the M and C parts */
+    /* with a = 1/dt (scaled): J = 2 M a^2 + C a + S; from three a the M and C parts (the
+     * node rows: the step's element rows are written in another form, D1 - lambda) */
     double wm = 0.0, wc = 0.0, mmax = 0.0, cmax = 0.0;
-    for (int i = 0; i < N; i++)
+    for (int i = 0; i < N; i++) if (i % 5 < 3)
         for (int j = i - KB < 0 ? 0 : i - KB; j <= i + KB && j < N; j++) {
             double a[3], y[3];
             for (int k = 0; k < 3; k++) {
@@ -312,6 +320,35 @@ START_TEST(test_dark_cantilever)
     }
     ck_assert_double_lt(ws, 1e-8);
     ck_assert_double_lt(wo, 2e-5);
+    /* Kelvin-Voigt eta alone: C = (eta/E) K (the moment's and, through the axial strain
+     * rate, the axial force's), proportional to the stiffness of the straight dark beam,
+     * so lambda^2 + (eta/E) omega_0^2 lambda + omega_0^2 = 0 exactly: sigma_n = -eta
+     * omega_0n^2/(2E) and |lambda_n| = omega_0n; bending modes 1, 2 and the first axial
+     * mode (the rod's own mode nearest (pi/2) sqrt(E/rho)/L), heavily damped at eta = 1e3 */
+    const double wax = 0.5 * PI * sqrt(p.E / p.rho) / p.L;
+    int kax = 0;
+    for (int k = 1; k < nw; k++) if (fabs(w[k] - wax) < fabs(w[kax] - wax)) kax = k;
+    const double wk[3] = {w0[0], w0[1], near(st0, w[kax])->im};
+    set(&p, "damping=0");
+    set(&p, "eta=1e3");
+    lce_stab *stk = analysed(&p, 0);
+    double wkv = 0.0;
+    for (int k = 0; k < 3; k++) {
+        const double sig = -p.eta * wk[k] * wk[k] / (2.0 * p.E);
+        const lce_stab_mode *best = NULL;
+        for (int i = 0; i < stk->n_modes; i++) {
+            const lce_stab_mode *md = &stk->modes[i];
+            if (!best || fabs(hypot(md->re, md->im) - wk[k]) < fabs(hypot(best->re, best->im) - wk[k])) best = md;
+        }
+        const double es = fabs(best->re / sig - 1.0), em = fabs(hypot(best->re, best->im) / wk[k] - 1.0);
+        fprintf(stderr, "dark, eta = %g, %s: sigma %.10g, -eta omega_0^2/(2E) = %.10g (rel. %.2e); "
+                "|lambda|/omega_0 - 1 = %.2e\n", p.eta, k < 2 ? (k ? "bending mode 2" : "bending mode 1")
+                : "axial mode 1", best->re, sig, es, em);
+        wkv = fmax(wkv, fmax(es, em));
+    }
+    ck_assert_double_lt(wkv, 2e-7);
+    lce_stab_free(stk);
+    set(&p, "eta=0");
     lce_stab_free(st0);
     /* omega_0n / continuum on uniform meshes n_s = 16, 32, 64 */
     const double Ar = lce_area(&p), In = lce_inertia(&p);

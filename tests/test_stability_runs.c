@@ -105,13 +105,20 @@ START_TEST(test_growth_matches_sigma)
 {
     /* below (J = 600) and above (J = 1000) the threshold: the seeded run's growth rate and
      * frequency against the leading eigenvalue; at J = 1000 again with dt/2: the
-     * differences are the time step's, second order */
-    const double Js[3] = {600.0, 1000.0, 1000.0};
-    double dg[3], df[3];
-    for (int c = 0; c < 3; c++) {
+     * differences are the time step's, second order; and with Kelvin-Voigt, gravity, a
+     * tip mass and load (internal forces at the equilibrium: every damping term acts) */
+    const double Js[4] = {600.0, 1000.0, 1000.0, 1500.0};
+    double dg[4], df[4];
+    for (int c = 0; c < 4; c++) {
         lce_params p;
         lit_scene(&p, Js[c]);
         if (c == 2) set(&p, "dt=2.5e-4");
+        if (c == 3) {
+            set(&p, "eta=300");
+            set(&p, "gravity=9.81");
+            set(&p, "tip_mass=3e-7");
+            set(&p, "tip_force_x=-2e-7");
+        }
         lce_stab *st = analysed(&p);
         const lce_stab_mode *md = &st->modes[0];
         const double f = md->im / (2.0 * 3.14159265358979323846);
@@ -119,8 +126,8 @@ START_TEST(test_growth_matches_sigma)
         run_mode(&p, st, 0.5, 4.0, &g, &fr, &amp);
         dg[c] = g - md->re;
         df[c] = fr / f - 1.0;
-        fprintf(stderr, "J = %g, dt = %g: sigma %.6f 1/s, run %.6f (diff %.2e); freq %.6f Hz, run %.6f "
-                "(rel. %.2e); amplitude %.2e L\n", Js[c], p.dt, md->re, g, dg[c], f, fr, df[c], amp / p.L);
+        fprintf(stderr, "J = %g, dt = %g, eta = %g: sigma %.6f 1/s, run %.6f (diff %.2e); freq %.6f Hz, run %.6f "
+                "(rel. %.2e); amplitude %.2e L\n", Js[c], p.dt, p.eta, md->re, g, dg[c], f, fr, df[c], amp / p.L);
         ck_assert_double_lt(fabs(dg[c]), 1e-3);
         ck_assert_double_lt(fabs(df[c]), 5e-4);
         ck_assert_double_lt(amp, 1e-5 * p.L);   /* linear regime */
