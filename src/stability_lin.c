@@ -431,6 +431,29 @@ int lce_stab_linearize(lce_stab *st, char *err, size_t errlen)
                 return lce_params_key_error(p, "alpha", err, errlen, why);
             }
         }
+    if (p->shadow && p->J > 0.0) {
+        /* light.h: a beam whose cos(theta + alpha) keeps one sign along its length cannot
+         * shade itself, and with a margin neither can its small perturbations: then the
+         * lit shares are those of shadow = off.  Otherwise they depend on the shape,
+         * which is not linearized. */
+        const lce_rod *r = st->rod;
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i <= st->n_s; i++) {
+            const double c = cos(r->theta[i] + p->alpha);
+            lo = fmin(lo, c);
+            hi = fmax(hi, c);
+        }
+        for (int i = 0; i < st->n_cs; i++) {
+            const double c = cos(st->th[i] + p->alpha);
+            lo = fmin(lo, c);
+            hi = fmax(hi, c);
+        }
+        if (!(lo > GRAZE || hi < -GRAZE))
+            return lce_params_key_error(p, "shadow", err, errlen,
+                                        "stability: the lit face changes along the equilibrium shape, "
+                                        "so the beam may shade itself, and the shading is not "
+                                        "linearized; set shadow = off");
+    }
     int rc = stab_fields(st, st->th);
     if (rc == LCE_OK) rc = stab_assemble_full(st);
     if (rc != LCE_OK) {

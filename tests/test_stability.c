@@ -557,6 +557,25 @@ START_TEST(test_refusals)
     ck_assert_msg(strstr(err, "key 'alpha'") && strstr(err, "grazes"), "%s", err);
     fprintf(stderr, "refused: %s\n", err);
     lce_stab_free(st);
+    /* shadow = on: where cos(theta + alpha) keeps its sign along the beam no shadow can
+     * fall (light.h), the analysis is that of shadow = off to the last bit; where the lit
+     * face changes along the beam it refuses */
+    lit_scene(&p, "1000");
+    lce_stab *off = analysed(&p, 0);
+    set(&p, "shadow=on");
+    lce_stab *on = analysed(&p, 0);
+    ck_assert(on->modes[0].re == off->modes[0].re && on->modes[0].im == off->modes[0].im);
+    lce_stab_free(on);
+    lce_stab_free(off);
+    set(&p, "alpha=1.65");    /* from below the horizontal: the clamp's bottom face lit */
+    set(&p, "gravity=9.81");  /* ... and the tip bent down past grazing by its weight */
+    st = lce_stab_alloc(&p, NULL);
+    ck_assert_msg(lce_stab_steady(st, NULL, err, sizeof err) == LCE_OK, "%s", err);
+    fprintf(stderr, "alpha = 1.65, gravity, J = 1000: tip angle %.4f rad\n", st->info.tip_theta);
+    ck_assert_int_eq(lce_stab_linearize(st, err, sizeof err), LCE_EPARSE);
+    ck_assert_msg(strstr(err, "key 'shadow'"), "%s", err);
+    fprintf(stderr, "refused: %s\n", err);
+    lce_stab_free(st);
 }
 END_TEST
 
