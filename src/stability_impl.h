@@ -34,6 +34,8 @@ struct lce_stab {
                                                * eb, ks [n_cs]; rod unknowns [N] */
     signed char *face;        /* lit face per section [n_cs] */
     int have_steady;
+    int steady_from;          /* tests: start lce_stab_steady at this fallback (LCE_STEADY_*;
+                               * 0: Newton first) */
     /* rod linearization at the steady state (dense N x N; D N x 2 n_cs; cdir 2 n_s) */
     double *K, *M, *C, *D, *cdir;
     /* photochemistry per section: drate_dn, dH_dn [n_z^2], drate_dJ, dH_dJ [n_z] */

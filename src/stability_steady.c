@@ -14,7 +14,7 @@
  * W the sections' interpolation of the nodal angles: Newton on theta with a backtracking
  * line search.  Where it fails from the start given: continuation in Jbar (2, 4, ..., 64
  * equal steps from the dark beam), then a time march of the split (the scene itself,
- * damping and all) whose final angles Newton starts from. */
+ * damping and all) whose mean angles over its last second Newton starts from. */
 #include "stability_impl.h"
 
 #include <math.h>
@@ -197,37 +197,43 @@ static int continuation(lce_stab *st, double *th, int *iters, double *res, int *
     return LCE_ENEWTON;
 }
 
-/* The split marched from the scene's initial state until the section angles change by
- * less than 1e-9 rad over a second of simulated time (or t_max); th = its last angles. */
+/* The split marched from the scene's initial state, the section angles averaged over
+ * each second, until two successive means differ by less than 1e-4 rad (or t_max): a
+ * start for Newton, also near an unstable equilibrium the run swings about. */
 static int march(lce_stab *st, double *th, double *t_marched)
 {
     const lce_params *p = st->p;
+    const int ncs = st->n_cs;
     int rc = LCE_OK;
     lce_split *sp = lce_split_alloc(p, &rc);
     if (!sp) return rc;
-    const double dt = p->dt, t_max = 20.0 * (p->decay ? fmax(p->tau, 1.0) : 1.0) + 40.0 / fmax(p->damping, 0.1);
-    int n = 0, restart = 1;
-    const double *thq = lce_split_section_theta(sp, &n);
-    double *last = st->work2;
-    memcpy(last, thq, (size_t)n * sizeof *last);
+    const double dt = p->dt, t_max = 10.0 + 5.0 * p->tau + 5.0 / fmax(p->damping, 0.1);
+    double *mean = st->work2, *last = mean + ncs;
+    int restart = 1, n = 0, have_last = 0;
+    long k = 0;
+    memset(mean, 0, (size_t)ncs * sizeof *mean);
     double t_chk = 1.0;
     while (lce_split_time(sp) < t_max) {
         if ((rc = lce_split_step(sp, dt, restart)) != LCE_OK) break;
         lce_split_accept(sp, dt);
         restart = 0;
-        if (lce_split_time(sp) >= t_chk) {
-            thq = lce_split_section_theta(sp, &n);
-            const double ch = max_abs_diff(thq, last, n < st->n_cs ? n : st->n_cs);
-            memcpy(last, thq, (size_t)n * sizeof *last);
-            t_chk += 1.0;
-            if (ch < 1e-9) break;
-        }
+        const double *thq = lce_split_section_theta(sp, &n);
+        for (int i = 0; i < ncs; i++) mean[i] += thq[i];
+        k++;
+        if (lce_split_time(sp) < t_chk) continue;
+        for (int i = 0; i < ncs; i++) mean[i] /= (double)k;
+        const double ch = have_last ? max_abs_diff(mean, last, ncs) : INFINITY;
+        memcpy(last, mean, (size_t)ncs * sizeof *last);
+        memset(mean, 0, (size_t)ncs * sizeof *mean);
+        have_last = 1;
+        k = 0;
+        t_chk += 1.0;
+        if (ch < 1e-4) break;
     }
-    thq = lce_split_section_theta(sp, &n);
-    memcpy(th, thq, (size_t)st->n_cs * sizeof *th);
+    memcpy(th, last, (size_t)ncs * sizeof *th);
     *t_marched = lce_split_time(sp);
     lce_split_free(sp);
-    return rc;
+    return have_last ? rc : LCE_ENEWTON;
 }
 
 /* After the solve: the tip, the smallest angle to grazing. */
@@ -256,9 +262,11 @@ int lce_stab_steady(lce_stab *st, const double *theta0, char *err, size_t errlen
     st->have_steady = 0;
     if (theta0) memcpy(th, theta0, (size_t)ncs * sizeof *th);
     else memset(th, 0, (size_t)ncs * sizeof *th);
-    int rc = newton(st, st->p->J, th, &in->steady_iters, &in->steady_residual);
+    int rc = LCE_ENEWTON;
     in->steady_method = LCE_STEADY_NEWTON;
-    if (rc != LCE_OK) {
+    if (st->steady_from <= LCE_STEADY_NEWTON)
+        rc = newton(st, st->p->J, th, &in->steady_iters, &in->steady_residual);
+    if (rc != LCE_OK && st->steady_from <= LCE_STEADY_CONTINUATION) {
         in->steady_method = LCE_STEADY_CONTINUATION;
         rc = continuation(st, th, &in->steady_iters, &in->steady_residual, &in->steady_substeps);
     }

@@ -69,6 +69,36 @@ START_TEST(test_steady_is_fixed_point)
 }
 END_TEST
 
+START_TEST(test_steady_fallbacks)
+{
+    /* the fallbacks of the steady solve (continuation in J; a time march of the split,
+     * then Newton) reach the equilibrium Newton finds from the straight beam */
+    lce_params p;
+    lit_scene(&p, 500.0);
+    set(&p, "gravity=9.81");
+    char err[1024];
+    lce_stab *ref = lce_stab_alloc(&p, NULL);
+    ck_assert_msg(lce_stab_steady(ref, NULL, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_int_eq(ref->info.steady_method, LCE_STEADY_NEWTON);
+    for (int m = LCE_STEADY_CONTINUATION; m <= LCE_STEADY_MARCH; m++) {
+        lce_stab *st = lce_stab_alloc(&p, NULL);
+        st->steady_from = m;
+        ck_assert_msg(lce_stab_steady(st, NULL, err, sizeof err) == LCE_OK, "%s", err);
+        ck_assert_int_eq(st->info.steady_method, m);
+        double d = 0.0;
+        for (int i = 0; i < st->n_cs; i++) d = fmax(d, fabs(st->th[i] - ref->th[i]));
+        fprintf(stderr, "steady state by %s (%d steps, %.3g s marched, %d Newton iterations): section "
+                "angles within %.2e rad of Newton's from the straight beam\n",
+                m == LCE_STEADY_MARCH ? "time march + Newton" : "continuation in J", st->info.steady_substeps,
+                st->info.steady_t_march, st->info.steady_iters, d);
+        ck_assert_double_lt(d, 1e-12);
+        if (m == LCE_STEADY_MARCH) ck_assert_double_gt(st->info.steady_t_march, 1.0);
+        lce_stab_free(st);
+    }
+    lce_stab_free(ref);
+}
+END_TEST
+
 /* Seed with the leading eigenvector (tip amplitude ~1e-6 L), run t_end, and measure the
  * growth rate and frequency of tip y - its steady value over [t0, t_end]. */
 static void run_mode(const lce_params *p, lce_stab *st, double t0, double t_end, double *growth,
@@ -149,6 +179,7 @@ Suite *stability_runs_suite(void)
     TCase *tc = tcase_create("runs");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_steady_is_fixed_point);
+    tcase_add_test(tc, test_steady_fallbacks);
     tcase_add_test(tc, test_growth_matches_sigma);
     suite_add_tcase(s, tc);
     return s;
