@@ -172,6 +172,85 @@ START_TEST(test_growth_matches_sigma)
 }
 END_TEST
 
+static double threshold(const lce_params *p, double lo, double hi, int points, double *freq)
+{
+    char err[1024];
+    lce_stab_find_opts o;
+    lce_stab_find_defaults(&o);
+    snprintf(o.key, sizeof o.key, "J");
+    o.lo = lo;
+    o.hi = hi;
+    o.points = points;
+    static lce_stab_find_result r;
+    ck_assert_msg(lce_stab_find(p, &o, &r, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_int_eq(r.n_cross, 1);
+    ck_assert_int_eq(r.crit_dir[0], 1);
+    ck_assert_double_lt(r.crit_width[0], 1e-5 * r.crit[0]);
+    if (freq) *freq = r.crit_freq[0];
+    return r.crit[0];
+}
+
+START_TEST(test_threshold_vs_runs)
+{
+    /* the critical J (first crossing from 300) against seeded runs 1 % either side: the
+     * one below decays, the one above grows, and swings at the onset frequency */
+    lce_params p;
+    lit_scene(&p, 1000.0);
+    double fc;
+    const double Jc = threshold(&p, 300.0, 3000.0, 6, &fc);
+    double g[2], fr[2];
+    for (int s = 0; s < 2; s++) {
+        lit_scene(&p, Jc * (s ? 1.01 : 0.99));
+        lce_stab *st = analysed(&p);
+        double amp;
+        run_mode(&p, st, 0.5, 4.0, &g[s], &fr[s], &amp);
+        fprintf(stderr, "J_c = %.6f W/m^2 (onset %.6f Hz); seeded run at J_c %s 1 %%: growth %+.6f 1/s "
+                "(sigma %+.6f), frequency %.6f Hz (%.2e of the onset)\n", Jc, fc, s ? "+" : "-", g[s],
+                st->modes[0].re, fr[s], fr[s] / fc - 1.0);
+        lce_stab_free(st);
+    }
+    ck_assert_double_lt(g[0], 0.0);
+    ck_assert_double_gt(g[1], 0.0);
+    ck_assert_double_lt(fabs(fr[1] / fc - 1.0), 5e-3);
+}
+END_TEST
+
+START_TEST(test_threshold_converges)
+{
+    /* the threshold on refined discretizations: n_s = 16, 24, 32 (uniform mesh; the
+     * observed order) and n_z = 8, 16 */
+    lce_params p;
+    double Jc[4];
+    const char *ns[4] = {"n_s=16", "n_s=24", "n_s=32", "n_s=16"};
+    for (int k = 0; k < 4; k++) {
+        lit_scene(&p, 1000.0);
+        set(&p, "mesh_grade=1");
+        set(&p, ns[k]);
+        if (k == 3) set(&p, "n_z=16");
+        Jc[k] = threshold(&p, 700.0, 800.0, 3, NULL);
+        fprintf(stderr, "uniform mesh, %s n_z = %d: J_c = %.6f W/m^2\n", ns[k], p.n_z, Jc[k]);
+    }
+    const double r = (Jc[1] - Jc[0]) / (Jc[2] - Jc[1]);
+    /* for error C h^p: r = (16^-p - 24^-p)/(24^-p - 32^-p); solve for p by bisection */
+    double lo = 0.5, hi = 6.0;
+    for (int it = 0; it < 60; it++) {
+        const double q = 0.5 * (lo + hi);
+        const double rq = (pow(16, -q) - pow(24, -q)) / (pow(24, -q) - pow(32, -q));
+        if (rq < r) lo = q;
+        else hi = q;
+    }
+    const double order = 0.5 * (lo + hi);
+    const double ext = Jc[2] + (Jc[2] - Jc[1]) * pow(32, -order) / (pow(24, -order) - pow(32, -order));
+    fprintf(stderr, "threshold: n_s 16 -> 32 changes it by %.3f %%, n_z 8 -> 16 by %.2e %%; observed order "
+            "in n_s %.2f, extrapolated J_c = %.4f (n_s = 16 off by %.3f %%)\n",
+            100.0 * (Jc[2] / Jc[0] - 1.0), 100.0 * (Jc[3] / Jc[0] - 1.0), order, ext, 100.0 * (Jc[0] / ext - 1.0));
+    ck_assert_double_lt(fabs(Jc[2] / Jc[0] - 1.0), 0.01);
+    ck_assert_double_lt(fabs(Jc[3] / Jc[0] - 1.0), 1e-5);
+    ck_assert_double_gt(order, 1.7);
+    ck_assert_double_lt(order, 2.3);
+}
+END_TEST
+
 Suite *stability_runs_suite(void);
 Suite *stability_runs_suite(void)
 {
@@ -181,6 +260,8 @@ Suite *stability_runs_suite(void)
     tcase_add_test(tc, test_steady_is_fixed_point);
     tcase_add_test(tc, test_steady_fallbacks);
     tcase_add_test(tc, test_growth_matches_sigma);
+    tcase_add_test(tc, test_threshold_vs_runs);
+    tcase_add_test(tc, test_threshold_converges);
     suite_add_tcase(s, tc);
     return s;
 }
