@@ -85,8 +85,10 @@ lce_stab *lce_stab_alloc(const lce_params *p, int *rc);
 void lce_stab_free(lce_stab *st);
 
 /* The steady lit equilibrium, Newton from the section angles theta0[n_cs] (NULL:
- * straight), then the fallbacks (file header).  LCE_OK, or LCE_ENEWTON with err saying
- * why no equilibrium was found. */
+ * straight), then the fallbacks (file header).  LCE_OK; LCE_EPARSE (err names the key
+ * alpha) when Newton fails with its iterates at grazing incidence (|cos(theta + alpha)|
+ * < 1e-4 at a lit section: the kink of eq. 14-15, where no linearization applies); or
+ * LCE_ENEWTON with err saying why no equilibrium was found. */
 int lce_stab_steady(lce_stab *st, const double *theta0, char *err, size_t errlen);
 
 /* The reduced linearization at the steady state.  LCE_OK; LCE_EPARSE when a lit

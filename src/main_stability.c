@@ -125,18 +125,25 @@ static void put_mode(const char *pre, const lce_stab_mode *md, char *buf, size_t
 static const char *const EIG_COLS[] = {"sigma", "freq", "rod_mode", "share_rod", "share_photo",
                                        "share_heat", "tip_x", "tip_y", "tip_theta"};
 
-/* One analysis at the scene: stability.tsv rows, summary lines.  Exit status. */
-static int analyse(const lce_params *p, lce_out *out, char *sum, size_t len, size_t *o)
+/* The single analysis at the scene, before any file is touched.  Exit status; *out the
+ * analysed state. */
+static int analyse(const lce_params *p, lce_stab **out)
 {
     char err[2048];
     int rc;
+    *out = NULL;
     lce_stab *st = lce_stab_alloc(p, &rc);
     if (!st) {
         msg("cannot set up the analysis for %s (%s)", p->file, lce_strerror(rc));
         return rc == LCE_ENOMEM ? EXIT_IO : EXIT_INPUT;
     }
     rc = lce_stab_steady(st, NULL, err, sizeof err);
-    if (rc != LCE_OK) { msg("%s: %s", p->file, err); lce_stab_free(st); return EXIT_SOLVER; }
+    if (rc != LCE_OK) {
+        if (rc == LCE_EPARSE) msg("%s", err);
+        else msg("%s: %s", p->file, err);
+        lce_stab_free(st);
+        return rc == LCE_EPARSE ? EXIT_INPUT : EXIT_SOLVER;
+    }
     rc = lce_stab_linearize(st, err, sizeof err);
     if (rc == LCE_OK) rc = lce_stab_eigen(st, 1 << 30, 8);
     if (rc != LCE_OK) {
@@ -144,17 +151,25 @@ static int analyse(const lce_params *p, lce_out *out, char *sum, size_t len, siz
         lce_stab_free(st);
         return rc == LCE_EPARSE ? EXIT_INPUT : EXIT_SOLVER;
     }
+    *out = st;
+    return 0;
+}
+
+/* stability.tsv and the summary lines of the single analysis.  Exit status. */
+static int write_single(const lce_params *p, const lce_stab *st, lce_out *out, char *sum, size_t len,
+                        size_t *o)
+{
     const lce_stab_info *in = lce_stab_get_info(st);
     const lce_stab_mode *md = lce_stab_modes(st);
     lce_table tb = {0};
-    rc = lce_table_open(&tb, out, "stability", 9, EIG_COLS);
+    int rc = lce_table_open(&tb, out, "stability", 9, EIG_COLS);
     for (int k = 0; rc == LCE_OK && k < in->n_modes; k++) {
         double v[9] = {md[k].re, md[k].im / (2.0 * 3.14159265358979323846), md[k].rod_mode,
                        md[k].share_rod, md[k].share_photo, md[k].share_heat, in->tip_x, in->tip_y,
                        in->tip_theta};
         lce_table_row(&tb, v);
     }
-    if (lce_table_close(&tb) != LCE_OK || rc != LCE_OK) { lce_stab_free(st); return EXIT_IO; }
+    if (lce_table_close(&tb) != LCE_OK || rc != LCE_OK) return EXIT_IO;
     put(sum, len, o, "steady_method\t%s\n", steady_name(in->steady_method));
     put(sum, len, o, "steady_newton_iters\t%d\nsteady_continuation_steps\t%d\nsteady_march_s\t%.9g\n",
         in->steady_iters, in->steady_substeps, in->steady_t_march);
@@ -171,33 +186,37 @@ static int analyse(const lce_params *p, lce_out *out, char *sum, size_t len, siz
     msg("%s: steady state by %s, tip (%.6g, %.6g) m; leading eigenvalue %.6g %+.6gi 1/s (%.6g Hz, rod "
         "mode %d): %s", p->name, steady_name(in->steady_method), in->tip_x, in->tip_y, md[0].re, md[0].im,
         md[0].im / (2.0 * 3.14159265358979323846), md[0].rod_mode, md[0].re < 0.0 ? "stable" : "unstable");
-    lce_stab_free(st);
     return 0;
 }
 
-/* --find: the path into stability.tsv, the crossings into the summary.  Exit status. */
-static int find(const lce_params *p, const stab_opts *so, lce_out *out, char *sum, size_t len, size_t *o)
+/* --find, before any file is touched.  Exit status. */
+static int find(const lce_params *p, const stab_opts *so, lce_stab_find_opts *fo, lce_stab_find_result *res)
 {
-    static lce_stab_find_result res;
-    lce_stab_find_opts fo;
     char err[2048];
-    lce_stab_find_defaults(&fo);
-    snprintf(fo.key, sizeof fo.key, "%s", so->key);
-    fo.lo = so->lo;
-    fo.hi = so->hi;
-    fo.all = so->all;
-    if (so->points) fo.points = so->points;
-    int rc = lce_stab_find(p, &fo, &res, err, sizeof err);
+    lce_stab_find_defaults(fo);
+    snprintf(fo->key, sizeof fo->key, "%s", so->key);
+    fo->lo = so->lo;
+    fo->hi = so->hi;
+    fo->all = so->all;
+    if (so->points) fo->points = so->points;
+    int rc = lce_stab_find(p, fo, res, err, sizeof err);
     if (rc != LCE_OK) {
         msg("%s", rc == LCE_EPARSE ? err : lce_strerror(rc));
         return rc == LCE_EPARSE ? EXIT_INPUT : rc == LCE_ENOMEM ? EXIT_IO : EXIT_SOLVER;
     }
+    return 0;
+}
+
+/* stability.tsv (the path) and the crossings into the summary.  Exit status. */
+static int write_find(const lce_params *p, const stab_opts *so, const lce_stab_find_opts *fo,
+                      const lce_stab_find_result *res, lce_out *out, char *sum, size_t len, size_t *o)
+{
     const char *cols[] = {"sigma", "freq", so->key, "rod_mode", "share_rod", "share_photo",
                           "share_heat", "tip_x", "tip_y", "steady_method"};
     lce_table tb = {0};
-    rc = lce_table_open(&tb, out, "stability", 10, cols);
-    for (int k = 0; rc == LCE_OK && k < res.n_path; k++) {
-        const lce_stab_point *pt = &res.path[k];
+    int rc = lce_table_open(&tb, out, "stability", 10, cols);
+    for (int k = 0; rc == LCE_OK && k < res->n_path; k++) {
+        const lce_stab_point *pt = &res->path[k];
         if (!pt->ok) continue;
         double v[10] = {pt->lead.re, pt->lead.im / (2.0 * 3.14159265358979323846), pt->key,
                         pt->lead.rod_mode, pt->lead.share_rod, pt->lead.share_photo,
@@ -206,27 +225,27 @@ static int find(const lce_params *p, const stab_opts *so, lce_out *out, char *su
     }
     if (lce_table_close(&tb) != LCE_OK || rc != LCE_OK) return EXIT_IO;
     put(sum, len, o, "find_key\t%s\nfind_lo\t%.17g\nfind_hi\t%.17g\nfind_points\t%d\nfind_all\t%s\n",
-        so->key, so->lo, so->hi, fo.points, so->all ? "yes" : "no");
-    put(sum, len, o, "find_rtol\t%.3g\ncrossings\t%d\n", fo.rtol, res.n_cross);
-    for (int c = 0; c < res.n_cross; c++) {
+        so->key, so->lo, so->hi, fo->points, so->all ? "yes" : "no");
+    put(sum, len, o, "find_rtol\t%.3g\ncrossings\t%d\n", fo->rtol, res->n_cross);
+    for (int c = 0; c < res->n_cross; c++) {
         char sfx[16] = "";
         if (c) snprintf(sfx, sizeof sfx, "_%d", c + 1);
-        put(sum, len, o, "critical_%s%s\t%.17g\ncritical_freq_Hz%s\t%.17g\n", so->key, sfx, res.crit[c], sfx,
-            res.crit_freq[c]);
-        put(sum, len, o, "critical_width%s\t%.3g\ncritical_direction%s\t%s\n", sfx, res.crit_width[c], sfx,
-            res.crit_dir[c] > 0 ? "destabilizing (sigma rises through 0 with the key)"
-                                : "restabilizing (sigma falls through 0 with the key)");
-        msg("%s: sigma = 0 at %s = %.9g (frequency %.6g Hz, %s)", p->name, so->key, res.crit[c], res.crit_freq[c],
-            res.crit_dir[c] > 0 ? "destabilizing" : "restabilizing");
+        put(sum, len, o, "critical_%s%s\t%.17g\ncritical_freq_Hz%s\t%.17g\n", so->key, sfx, res->crit[c], sfx,
+            res->crit_freq[c]);
+        put(sum, len, o, "critical_width%s\t%.3g\ncritical_direction%s\t%s\n", sfx, res->crit_width[c], sfx,
+            res->crit_dir[c] > 0 ? "destabilizing (sigma rises through 0 with the key)"
+                                 : "restabilizing (sigma falls through 0 with the key)");
+        msg("%s: sigma = 0 at %s = %.9g (frequency %.6g Hz, %s)", p->name, so->key, res->crit[c],
+            res->crit_freq[c], res->crit_dir[c] > 0 ? "destabilizing" : "restabilizing");
     }
-    if (!res.n_cross)
+    if (!res->n_cross)
         msg("%s: no crossing of sigma = 0 for %s in [%g, %g] (%d points)", p->name, so->key, so->lo, so->hi,
-            res.n_path);
-    put(sum, len, o, "evaluations\t%d\nfull_eigensolves\t%d\ntracked_eigensolves\t%d\n", res.n_eval,
-        res.n_full_eig, res.n_tracked);
-    put(sum, len, o, "steady_method_worst\t%s\nskipped\t%d\nskip_note\t%s\n", steady_name(res.steady_worst),
-        res.n_skipped, res.note[0] ? res.note : "none");
-    if (res.n_skipped) msg("warning: %d points skipped (%s)", res.n_skipped, res.note);
+            res->n_path);
+    put(sum, len, o, "evaluations\t%d\nfull_eigensolves\t%d\ntracked_eigensolves\t%d\n", res->n_eval,
+        res->n_full_eig, res->n_tracked);
+    put(sum, len, o, "steady_method_worst\t%s\nskipped\t%d\nskip_note\t%s\n", steady_name(res->steady_worst),
+        res->n_skipped, res->note[0] ? res->note : "none");
+    if (res->n_skipped) msg("warning: %d points skipped (%s)", res->n_skipped, res->note);
     return 0;
 }
 
@@ -237,6 +256,7 @@ int cmd_stability(int argc, char **argv)
         return EXIT_INPUT;
     }
     static lce_params p, base;
+    static lce_stab_find_result res;
     run_opts ro;
     stab_opts so;
     memset(&so, 0, sizeof so);
@@ -246,6 +266,13 @@ int cmd_stability(int argc, char **argv)
     char err[2048], dir[4096];
     if (lce_stab_applies(&p, err, sizeof err) != LCE_OK) { msg("%s", err); return EXIT_INPUT; }
     const time_t start = time(NULL);
+    /* the analysis first: a refusal touches no folder */
+    const double c0 = cpu_seconds(), w0 = wall_now();
+    lce_stab *st = NULL;
+    lce_stab_find_opts fo;
+    status = so.find ? find(&p, &so, &fo, &res) : analyse(&p, &st);
+    const double cpu = cpu_seconds() - c0, wall = wall_now() - w0;
+    if (status) return status;
     if (ro.out) snprintf(dir, sizeof dir, "%s", ro.out);
     else {
         default_dir(&p, &base, dir, sizeof dir - 16);
@@ -256,6 +283,7 @@ int cmd_stability(int argc, char **argv)
     int rc = lce_out_open(&out, dir, &oo, err, sizeof err);
     if (rc != LCE_OK) {
         msg("%s", err);
+        lce_stab_free(st);
         return rc == LCE_EBUSY ? EXIT_BUSY : EXIT_IO;
     }
     static char sum[262144];
@@ -263,11 +291,12 @@ int cmd_stability(int argc, char **argv)
     int n = provenance(sum, sizeof sum, argc, argv, &p, lce_out_run_id(out), start);
     if (n > 0) o = (size_t)n;
     put_params(&p, sum, sizeof sum, &o);
-    const double c0 = cpu_seconds(), w0 = wall_now();
-    status = so.find ? find(&p, &so, out, sum, sizeof sum, &o) : analyse(&p, out, sum, sizeof sum, &o);
+    status = so.find ? write_find(&p, &so, &fo, &res, out, sum, sizeof sum, &o)
+                     : write_single(&p, st, out, sum, sizeof sum, &o);
     put(sum, sizeof sum, &o, "analysis\tlinear stability of the steady lit equilibrium (docs/stability.md)\n");
-    put(sum, sizeof sum, &o, "eigensolver\tdgeev (balanced) on the reduced ODE; --find: inverse iteration (zgetrf) in Brent's method\n");
-    put(sum, sizeof sum, &o, "cpu_s\t%.6g\nwall_s\t%.6g\n", cpu_seconds() - c0, wall_now() - w0);
+    put(sum, sizeof sum, &o, "eigensolver\tdgeev (balanced) on the reduced ODE, the leading eigenvalues "
+                             "polished by inverse iteration; --find: tracked by inverse iteration in Brent's method\n");
+    put(sum, sizeof sum, &o, "cpu_s\t%.6g\nwall_s\t%.6g\n", cpu, wall);
     put(sum, sizeof sum, &o, "status\t%s\n", status ? "failed" : "complete");
     if (o >= sizeof sum) { msg("summary.tsv: text too long"); status = status ? status : EXIT_IO; }
     if (lce_out_finish(out, sum, status == 0, err, sizeof err) != LCE_OK) {
@@ -276,5 +305,6 @@ int cmd_stability(int argc, char **argv)
     }
     if (!status) msg("%s: output in %s", p.name, dir);
     lce_out_close(out);
+    lce_stab_free(st);
     return status;
 }

@@ -30,6 +30,9 @@
 #define NEWTON_TOL 1e-12      /* max |G| [rad] */
 #define LS_MAX 12
 #define CONT_MAX 64
+#define GRAZE_NEWTON 1e-4     /* Newton failing this close to grazing: the kink's fault */
+#define MARCH_MAX 100.0       /* the longest time march [s] ... */
+#define MARCH_STEPS 2e5       /* ... and at most this many steps */
 
 /* The fields of the steady state for section angles th and light jbar. */
 static int fields(lce_stab *st, const double *th, double jbar)
@@ -199,7 +202,8 @@ static int continuation(lce_stab *st, double *th, int *iters, double *res, int *
 
 /* The split marched from the scene's initial state, the section angles averaged over
  * each second, until two successive means differ by less than 1e-4 rad (or t_max): a
- * start for Newton, also near an unstable equilibrium the run swings about. */
+ * start for Newton, also near an unstable equilibrium the run swings about.  At most
+ * MARCH_MAX seconds and MARCH_STEPS steps (~20 s of CPU at oscill's size). */
 static int march(lce_stab *st, double *th, double *t_marched)
 {
     const lce_params *p = st->p;
@@ -207,7 +211,11 @@ static int march(lce_stab *st, double *th, double *t_marched)
     int rc = LCE_OK;
     lce_split *sp = lce_split_alloc(p, &rc);
     if (!sp) return rc;
-    const double dt = p->dt, t_max = 10.0 + 5.0 * p->tau + 5.0 / fmax(p->damping, 0.1);
+    /* long enough for the slowest decay the scene names (tau, 1/c), never beyond
+     * MARCH_MAX seconds or MARCH_STEPS steps */
+    const double dt = p->dt;
+    const double t_max = fmin(fmin(10.0 + 5.0 * p->tau + 5.0 / fmax(p->damping, 0.1), MARCH_MAX),
+                              MARCH_STEPS * dt);
     double *mean = st->work2, *last = mean + ncs;
     int restart = 1, n = 0, have_last = 0;
     long k = 0;
@@ -236,6 +244,15 @@ static int march(lce_stab *st, double *th, double *t_marched)
     return have_last ? rc : LCE_ENEWTON;
 }
 
+/* The smallest |cos(theta + alpha)| over the lit sections (1 when dark). */
+static double graze_min(const lce_stab *st, const double *th)
+{
+    double g = 1.0;
+    for (int i = 0; i < st->n_cs; i++)
+        if (st->lit[i] > 0.0 && st->p->J > 0.0) g = fmin(g, fabs(cos(th[i] + st->p->alpha)));
+    return g;
+}
+
 /* After the solve: the tip, the smallest angle to grazing. */
 static void finish_info(lce_stab *st)
 {
@@ -244,10 +261,7 @@ static void finish_info(lce_stab *st)
     st->info.tip_x = r->x[n];
     st->info.tip_y = r->y[n];
     st->info.tip_theta = r->theta[n];
-    double g = 1.0;
-    for (int i = 0; i < st->n_cs; i++)
-        if (st->lit[i] > 0.0 && st->p->J > 0.0) g = fmin(g, fabs(cos(st->th[i] + st->p->alpha)));
-    st->info.graze = g;
+    st->info.graze = graze_min(st, st->th);
     lce_rod_get_unknowns(st->rod, st->u);
 }
 
@@ -269,6 +283,16 @@ int lce_stab_steady(lce_stab *st, const double *theta0, char *err, size_t errlen
     if (rc != LCE_OK && st->steady_from <= LCE_STEADY_CONTINUATION) {
         in->steady_method = LCE_STEADY_CONTINUATION;
         rc = continuation(st, th, &in->steady_iters, &in->steady_residual, &in->steady_substeps);
+    }
+    if (rc != LCE_OK && graze_min(st, th) < GRAZE_NEWTON) {
+        /* Newton fails on the kink of J |cos(theta + alpha)|: the iterates end at grazing
+         * incidence, where no linearization applies either (and a march would end there) */
+        char why[512];
+        snprintf(why, sizeof why, "stability: the steady iteration ends where the light grazes the "
+                 "beam (|cos(theta + alpha)| = %.2g at a lit section): J |cos(theta + alpha)| is not "
+                 "differentiable there, no linearization applies; choose alpha away from pi/2 - theta",
+                 graze_min(st, th));
+        return lce_params_key_error(st->p, "alpha", err, errlen, why);
     }
     if (rc != LCE_OK) {
         in->steady_method = LCE_STEADY_MARCH;
