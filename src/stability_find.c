@@ -50,8 +50,11 @@ static int set_key(finder *f, double v)
     char kv[128], e[512];
     f->q = *f->base;
     snprintf(kv, sizeof kv, "%s=%.17g", f->o->key, v);
-    if (lce_params_set(&f->q, kv, e, sizeof e) != LCE_OK || lce_params_validate(&f->q, e, sizeof e) != LCE_OK ||
-        lce_mesh_validate(&f->q, e, sizeof e) != LCE_OK) {
+    int rc = lce_params_set(&f->q, kv, e, sizeof e);
+    if (rc == LCE_OK) rc = lce_params_validate(&f->q, e, sizeof e);
+    if (rc == LCE_OK) rc = lce_mesh_validate(&f->q, e, sizeof e);
+    if (rc == LCE_ENOMEM) return rc;
+    if (rc != LCE_OK) {
         snprintf(f->err, f->errlen, "stability --find %s = %.6g: %s", f->o->key, v, e);
         return LCE_EPARSE;
     }

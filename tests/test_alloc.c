@@ -11,7 +11,9 @@
 #include <string.h>
 
 #include "lce_alloc.h"
+#include "linalg.h"
 #include "mesh.h"
+#include "stability.h"
 #include "util_scene.h"
 
 /* Loop k over the allocations of lce_split_alloc for the scene (with one --set). */
@@ -100,6 +102,74 @@ START_TEST(stage_constructors)
     ck_assert_ptr_null(lce_heat_alloc(&p, 0, &rc));
     ck_assert_int_eq(rc, LCE_EARG);
     ck_assert_int_eq(lce_alloc_live(), live0);
+}
+END_TEST
+
+/* The stability analysis: its constructor, and a whole analysis (the steady state, the
+ * linearization, the eigenvalues, a --find with its per-point constructors): each k of
+ * the constructor fails with LCE_ENOMEM and no leak; the analysis allocates nothing
+ * after it (lce_alloc_calls unchanged), except lce_stab_find, whose points each fail
+ * cleanly too. */
+START_TEST(stability_alloc)
+{
+    lce_params p;
+    load(&p, "oscill");
+    set(&p, "decay=on");
+    set(&p, "tau=1");
+    set(&p, "damping=0.5");
+    set(&p, "alpha=1.2");
+    set(&p, "J=1000");
+    const long live0 = lce_alloc_live();
+    long k;
+    for (k = 1;; k++) {
+        lce_alloc_fail_at(k);
+        int rc = 12345;
+        lce_stab *st = lce_stab_alloc(&p, &rc);
+        const long calls = lce_alloc_calls();
+        lce_alloc_fail_at(0);
+        if (st) {
+            ck_assert_msg(calls < k, "allocation %ld failed but lce_stab_alloc succeeded", k);
+            lce_stab_free(st);
+            break;
+        }
+        ck_assert_msg(rc == LCE_ENOMEM, "k = %ld: rc %d", k, rc);
+        ck_assert_msg(lce_alloc_live() == live0, "k = %ld: %ld blocks leaked", k, lce_alloc_live() - live0);
+    }
+    fprintf(stderr, "lce_stab_alloc survives each of its %ld allocations failing\n", k - 1);
+    char err[1024];
+    lce_stab *st = lce_stab_alloc(&p, NULL);
+    ck_assert_ptr_nonnull(st);
+    const long c0 = lce_alloc_calls();
+    ck_assert_int_eq(lce_stab_steady(st, NULL, err, sizeof err), LCE_OK);
+    ck_assert_int_eq(lce_stab_linearize(st, err, sizeof err), LCE_OK);
+    ck_assert_int_eq(lce_stab_eigen(st, 8, 2), LCE_OK);
+    ck_assert_int_eq(lce_alloc_calls(), c0);
+    lce_stab_free(st);
+    /* the find on a small discretization (the failure paths are the same; every k costs a
+     * find up to its failing call) */
+    set(&p, "n_s=4");
+    set(&p, "n_z=2");
+    set(&p, "mesh_grade=1");
+    lce_stab_find_opts o;
+    lce_stab_find_defaults(&o);
+    snprintf(o.key, sizeof o.key, "J");
+    o.lo = 500.0;
+    o.hi = 1500.0;
+    o.points = 3;
+    static lce_stab_find_result r;
+    for (k = 1;; k++) {
+        lce_alloc_fail_at(k);
+        int rc = lce_stab_find(&p, &o, &r, err, sizeof err);
+        const long calls = lce_alloc_calls();
+        lce_alloc_fail_at(0);
+        ck_assert_msg(lce_alloc_live() == live0, "find, k = %ld: %ld blocks leaked", k, lce_alloc_live() - live0);
+        if (calls < k) {
+            ck_assert_int_eq(rc, LCE_OK);
+            break;
+        }
+        ck_assert_msg(rc == LCE_ENOMEM, "find, k = %ld: rc %d (%s)", k, rc, err);
+    }
+    fprintf(stderr, "lce_stab_find survives each of its %ld allocations failing\n", k - 1);
 }
 END_TEST
 
@@ -194,6 +264,7 @@ int main(void)
     tcase_add_test(tc, split_alloc_bend_cn);
     tcase_add_test(tc, split_alloc_oscill);
     tcase_add_test(tc, stage_constructors);
+    tcase_add_test(tc, stability_alloc);
     tcase_add_test(tc, split_alloc_bad_mesh_is_earg);
     tcase_add_test(tc, scene_reading_and_mesh_check);
     tcase_add_test(tc, run_without_memory_for_output);
