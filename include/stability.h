@@ -62,6 +62,8 @@ typedef struct {
     double steady_residual; /* max |Phi(theta) - theta| at the end [rad] */
     double tip_x, tip_y, tip_theta;   /* equilibrium tip [m], [rad] */
     double graze;           /* smallest |cos(theta_cs + alpha)| over the lit sections (1 dark) */
+    int n_graze_odd;        /* lit sections at grazing, dark, linearized by their odd part
+                             * (lce_stab_linearize) */
     int n_full;             /* unknowns of the full linearization */
     int n_reduced;          /* of the reduced ODE (the eigenproblem's size) */
     double rcond_G;         /* rank check of the constraint Jacobian G */
@@ -91,10 +93,15 @@ void lce_stab_free(lce_stab *st);
  * LCE_ENEWTON with err saying why no equilibrium was found. */
 int lce_stab_steady(lce_stab *st, const double *theta0, char *err, size_t errlen);
 
-/* The reduced linearization at the steady state.  LCE_OK; LCE_EPARSE when a lit
- * section is within GRAZE (1e-6) of grazing incidence, where J |cos(theta + alpha)| is
- * not differentiable (err names the section and the key alpha); LCE_ELAPACK when a
- * factorization fails (err says which). */
+/* The reduced linearization at the steady state.  A lit section within GRAZE (1e-6) of
+ * grazing incidence, where J |cos(theta + alpha)| is not differentiable, is linearized
+ * by its odd part when its column is dark and mirror-symmetric and the beam carries no
+ * internal force (the straight beam along the light: a perturbation dtheta lights one
+ * face or the other with J |dtheta|; the odd part of the column's response, which alone
+ * bends the beam, is linear in J dtheta, the even part only stretches the straight beam
+ * and does not act back: stability_lin.c); info.n_graze_odd counts them.  LCE_OK;
+ * LCE_EPARSE (err names the section and the key alpha) at any other grazing section;
+ * LCE_ELAPACK when a factorization fails (err says which). */
 int lce_stab_linearize(lce_stab *st, char *err, size_t errlen);
 
 /* Eigenvalues of the reduced system (dgeev), sorted by real part (largest first), with

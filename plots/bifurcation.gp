@@ -4,7 +4,7 @@
 #       amplitude (-1), a fit a (J - J_c)^beta to the saturated ones, the Hopf point J_c of
 #       the analysis;
 #   (b) the envelopes: every run's tip amplitude against time.
-#   gnuplot -e "dir='DIR'; Jc=738.36" plots/bifurcation.gp      -> plots/bifurcation.png
+#   gnuplot -e "dir='DIR'; Jc=738.36; out='plots/bifurcation.png'; scene='oscill'" plots/bifurcation.gp
 if (!exists("dir")) dir = 'out/bifurcation'
 if (!exists("out")) out = 'plots/bifurcation.png'
 set encoding utf8
@@ -21,7 +21,12 @@ set linetype 3 lc rgb "#009E73" lw 1.8 pt 2 ps 1.4
 set linetype 4 lc rgb "#999999" lw 1.5 dt 2
 L = 5e-3
 tab = dir.'/bifurcation.sorted'
-set multiplot layout 1,2 title "oscill, decay = on, tau = 1 s, damping = 0.5 1/s, {/Symbol a} = 1.2: the Hopf point and the limit cycles"
+if (!exists("scene")) scene = ''
+summ = dir.'/stability/summary.tsv'
+key(k) = system(sprintf("awk -F'\\t' '$1==\"%s\" {print $2; exit}' '%s'", k, summ))
+ttl = sprintf("%s: tau = %s s, damping = %s 1/s, eta = %s Pa s, alpha = %.4g: the Hopf point and the limit cycles", \
+      scene, key("tau"), key("damping"), key("eta"), real(key("alpha")))
+set multiplot layout 1,2 title ttl noenhanced
 
 set title "(a) tip amplitude of the limit cycle"
 set xlabel "J  [W/m^2]"

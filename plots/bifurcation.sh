@@ -7,15 +7,26 @@
 #                                   p = 2 is the smooth Hopf normal form, A* ~ sigma^(1/2)),
 # c and p from log(sigma - g) against log A over the windows where the growth g has fallen
 # by 10 % to 90 % of sigma.  Then amplitude ~ (J - J_c)^beta from the saturated points
-# above J_c.  Writes DIR/bifurcation.tsv, DIR/envelope_*.tsv, plots/bifurcation.png; prints
-# a summary.
-# usage: plots/bifurcation.sh DIR [BIN]     (DIR: the sweep's folder)
+# above J_c.  Each point's own scene is rebuilt from its summary.tsv (every key in
+# force), so the script serves any sweep over J of a dynamic scene.  Writes
+# DIR/bifurcation.tsv, DIR/envelope_*.tsv and the figure OUT; prints a summary.
+# usage: plots/bifurcation.sh DIR [OUT] [BIN]  (DIR: the sweep's folder; OUT default
+#        plots/bifurcation.png)
 set -eu
 DIR=$1
-BIN=${2:-bin/lcebeam}
-S="--set decay=on --set tau=1 --set damping=0.5 --set alpha=1.2"
-OPENBLAS_NUM_THREADS=1 "$BIN" stability data/oscill.scene $S --find J=100:1e5 --out "$DIR/stability" \
-  --force 2>/dev/null
+OUT=${2:-plots/bifurcation.png}
+BIN=${3:-bin/lcebeam}
+export OPENBLAS_NUM_THREADS=1
+KEYS=$("$BIN" params data/oscill.scene | awk '!/^#/ && NF {print $1}')
+# the point's scene: its summary's lines for the scene keys, as "key = value"
+point_scene() {
+  echo "$KEYS" | awk -F'\t' 'NR == FNR {k[$1] = 1; next} ($1 in k) {print $1 " = " $2}' - "$1/summary.tsv" > "$1/point.scene"
+}
+first=$(ls -d "$DIR"/points/*/ | head -1)
+point_scene "$first"
+range=$(for d in "$DIR"/points/*/; do awk -F'\t' '$1=="J" {print $2}' "$d/summary.tsv"; done | \
+  awk 'NR == 1 {lo = hi = $1} {if ($1 < lo) lo = $1; if ($1 > hi) hi = $1} END {printf "%g:%g", lo / 2, hi * 2}')
+"$BIN" stability "$first/point.scene" --find J=$range --out "$DIR/stability" --force 2>/dev/null
 Jc=$(awk -F'\t' '$1=="critical_J" {print $2}' "$DIR/stability/summary.tsv")
 rm -f "$DIR/envelope_small.tsv" "$DIR/envelope_large.tsv"
 printf "# J\ttip_angle0\tA_final_m\tgrowth_end_per_s\tsigma_per_s\tp_fit\tc_fit\tA_star_m\n" > "$DIR/bifurcation.tsv"
@@ -23,8 +34,9 @@ for d in "$DIR"/points/*/; do
   [ -f "$d/summary.tsv" ] || continue
   J=$(awk -F'\t' '$1=="J" {print $2}' "$d/summary.tsv")
   a0=$(awk -F'\t' '$1=="tip_angle0" {print $2}' "$d/summary.tsv")
-  sig=$(OPENBLAS_NUM_THREADS=1 "$BIN" stability data/oscill.scene $S --set J=$J --out "$d/stability" --force \
-        2>/dev/null && awk -F'\t' '$1=="leading_sigma_per_s" {print $2}' "$d/stability/summary.tsv" || echo nan)
+  point_scene "$d"
+  sig=$("$BIN" stability "$d/point.scene" --out "$d/stability" --force 2>/dev/null && \
+        awk -F'\t' '$1=="leading_sigma_per_s" {print $2}' "$d/stability/summary.tsv" || echo nan)
   env=$(awk -v a=$a0 -v d="$DIR" 'BEGIN {print d (a < -0.5 ? "/envelope_large.tsv" : "/envelope_small.tsv")}')
   awk -F'\t' -v J=$J -v a0=$a0 -v sig=$sig -v env="$env" '!/^#/ {
       w = int($1 / 2); if (!(w in mx) || $3 > mx[w]) mx[w] = $3; if (!(w in mn) || $3 < mn[w]) mn[w] = $3; T = $1 }
@@ -56,5 +68,6 @@ awk -F'\t' -v Jc=$Jc '!/^#/ && $1 > Jc && $4 < 1e-3 && $4 > -1e-3 && !seen[$1]++
   "$DIR/bifurcation.sorted"
 awk -F'\t' '!/^#/ && $6 > 0 {n++; s += $6} END {if (n) printf "saturation exponent p over %d runs: mean %.2f (1/p = %.3f)\n", n, s / n, n / s}' \
   "$DIR/bifurcation.sorted"
-gnuplot -e "dir='$DIR'; Jc=$Jc" plots/bifurcation.gp
-echo "figure: plots/bifurcation.png"
+scene=$(awk -F'\t' '$1=="scene" {print $2; exit}' "$first/summary.tsv")
+gnuplot -e "dir='$DIR'; Jc=$Jc; out='$OUT'; scene='$scene'" plots/bifurcation.gp
+echo "figure: $OUT"

@@ -279,7 +279,8 @@ int cmd_stability(int argc, char **argv)
         strcat(dir, "-stability");
     }
     lce_out *out = NULL;
-    lce_out_opts oo = {ro.force, NULL};
+    lce_out_opts oo = {0};
+    oo.force = ro.force;
     int rc = lce_out_open(&out, dir, &oo, err, sizeof err);
     if (rc != LCE_OK) {
         msg("%s", err);

@@ -52,6 +52,7 @@ void lce_stab_free(lce_stab *st)
                    st->work2};
     for (size_t k = 0; k < sizeof a / sizeof *a; k++) lce_free(a[k]);
     lce_free(st->face);
+    lce_free(st->odd);
     lce_free(st->qidx);
     lce_free(st->modes);
     lce_free(st);
@@ -133,7 +134,7 @@ static int alloc_arrays(lce_stab *st)
     A(st->hd, nz); A(st->he, nz); A(st->hbw, nz);
     A(st->sne, nz); A(st->snk, nz); A(st->ste, nz); A(st->stk, nz);
     A(st->th, ncs); A(st->Js, ncs); A(st->nc, ncz); A(st->T, ncz); A(st->eb, ncs); A(st->ks, ncs);
-    A(st->u, N); A(st->face, ncs);
+    A(st->u, N); A(st->face, ncs); A(st->odd, ncs);
     A(st->K, N * N); A(st->M, N * N); A(st->C, N * N); A(st->D, N * 2 * ncs); A(st->cdir, 2 * n);
     A(st->Pn, ncs * nz * nz); A(st->Hn, ncs * nz * nz); A(st->PJ, ncz); A(st->HJ, ncz); A(st->dJ, ncs);
     A(st->qidx, 3 * (n + 1));

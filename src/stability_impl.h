@@ -33,6 +33,8 @@ struct lce_stab {
     double *th, *Js, *nc, *T, *eb, *ks, *u;   /* theta_cs, Jsurf [n_cs]; n_c, T [n_cs n_z];
                                                * eb, ks [n_cs]; rod unknowns [N] */
     signed char *face;        /* lit face per section [n_cs] */
+    signed char *odd;         /* 1: a dark section at grazing incidence, linearized by its
+                               * odd part (stability_lin.c) [n_cs] */
     int have_steady;
     int steady_from;          /* tests: start lce_stab_steady at this fallback (LCE_STEADY_*;
                                * 0: Newton first) */

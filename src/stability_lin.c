@@ -175,9 +175,16 @@ static void field_rows(lce_stab *st, double *A, double *B)
         const double *n = st->nc + (size_t)i * nz;
         double *Pn = st->Pn + (size_t)i * nz * nz, *Hn = st->Hn + (size_t)i * nz * nz;
         double *PJ = st->PJ + (size_t)i * nz, *HJ = st->HJ + (size_t)i * nz;
-        lce_photo_column(p, nz, st->face[i], st->Js[i], n, NULL, NULL, Pn, PJ, Hn, HJ);
-        const double c = cos(st->th[i] + p->alpha);
-        st->dJ[i] = -st->lit[i] * p->J * (c >= 0.0 ? 1.0 : -1.0) * sin(st->th[i] + p->alpha);
+        const double c = cos(st->th[i] + p->alpha), s = sin(st->th[i] + p->alpha);
+        if (st->odd[i]) {
+            /* at grazing, dark: the face that theta + dtheta lights, with J |s| dtheta
+             * signed (its odd part is the true response's: lce_stab_linearize) */
+            lce_photo_column(p, nz, s > 0.0 ? -1 : 1, st->Js[i], n, NULL, NULL, Pn, PJ, Hn, HJ);
+            st->dJ[i] = st->lit[i] * p->J * fabs(s);
+        } else {
+            lce_photo_column(p, nz, st->face[i], st->Js[i], n, NULL, NULL, Pn, PJ, Hn, HJ);
+            st->dJ[i] = -st->lit[i] * p->J * (c >= 0.0 ? 1.0 : -1.0) * s;
+        }
         const int e = i / nq;
         const double x = st->xi[i % nq];
         const int ca = qcol(st, 5 * e + 2), cb = qcol(st, 5 * e + 7);
@@ -413,24 +420,63 @@ int stab_reduce(lce_stab *st, char *err, size_t errlen)
     return rod_modes(st);
 }
 
+/* Whether the column of section i is mirror-symmetric (n_c and T against z -> -z). */
+static int symmetric(const lce_stab *st, int i)
+{
+    const int nz = st->n_z;
+    const double *n = st->nc + (size_t)i * nz, *T = st->T + (size_t)i * nz;
+    for (int j = 0; j < nz; j++) {
+        if (fabs(n[j] - n[nz - 1 - j]) > 1e-9) return 0;
+        if (st->use_heat && fabs(T[j] - T[nz - 1 - j]) > 1e-9) return 0;
+    }
+    return 1;
+}
+
+/* Lit sections within GRAZE of grazing incidence, where J |cos(theta + alpha)| has its
+ * kink.  Linearizable by the odd part (st->odd) when the section is dark with a
+ * mirror-symmetric column and the beam carries no internal force: then a perturbation
+ * dtheta lights the face it turns toward the light with J |s dtheta|, s = sin(theta +
+ * alpha); the response of the odd part of the column (n_c(z) - n_c(-z), what kappa_s
+ * sees) is linear in the signed J s dtheta, and equals that of the signed light entering
+ * one face; the even part (|dtheta|) enters eps_bar alone, which without internal force
+ * only stretches the straight element along its chord: no bending row, no angle, no
+ * light sees it.  Entering one face with the signed intensity reproduces the odd part
+ * and feeds a fictitious even part to eps_bar and the axial rows only, a one-way
+ * coupling that moves no eigenvalue.  Any other grazing section: refused. */
+static int grazing(lce_stab *st, char *err, size_t errlen)
+{
+    const lce_params *p = st->p;
+    double fbig = 0.0;   /* the largest internal force (scaled) */
+    for (int e = 0; e < st->n_s; e++) fbig = fmax(fbig, fmax(fabs(st->u[5 * e + 3]), fabs(st->u[5 * e + 4])));
+    st->info.n_graze_odd = 0;
+    memset(st->odd, 0, (size_t)st->n_cs);
+    for (int i = 0; i < st->n_cs && p->J > 0.0; i++) {
+        const double c = cos(st->th[i] + p->alpha);
+        if (!(st->lit[i] > 0.0) || fabs(c) >= GRAZE) continue;
+        if (fbig <= 1e-12 && st->Js[i] <= GRAZE * p->J && symmetric(st, i)) {
+            st->odd[i] = 1;
+            st->info.n_graze_odd++;
+            continue;
+        }
+        const int e = i / st->nq;
+        const double S = st->S[e] + st->xi[i % st->nq] * (st->S[e + 1] - st->S[e]);
+        char why[600];
+        snprintf(why, sizeof why, "stability: the light grazes the equilibrium at S = %.4g L "
+                 "(|cos(theta + alpha)| = %.2g < %g, theta = %.6g rad), where the beam is %s: "
+                 "J |cos(theta + alpha)| is not differentiable there and the linearization does "
+                 "not apply; choose alpha away from pi/2 - theta", S / p->L, fabs(c), GRAZE,
+                 st->th[i], fbig > 1e-12 ? "loaded" : "lit asymmetrically");
+        return lce_params_key_error(p, "alpha", err, errlen, why);
+    }
+    return LCE_OK;
+}
+
 int lce_stab_linearize(lce_stab *st, char *err, size_t errlen)
 {
     const lce_params *p = st->p;
+    int rc;
     if (!st->have_steady) return LCE_EARG;
-    if (p->J > 0.0)
-        for (int i = 0; i < st->n_cs; i++) {
-            const double c = cos(st->th[i] + p->alpha);
-            if (st->lit[i] > 0.0 && fabs(c) < GRAZE) {
-                const int e = i / st->nq;
-                const double S = st->S[e] + st->xi[i % st->nq] * (st->S[e + 1] - st->S[e]);
-                char why[512];
-                snprintf(why, sizeof why, "stability: the light grazes the equilibrium at S = %.4g L "
-                         "(|cos(theta + alpha)| = %.2g < %g, theta = %.6g rad): J |cos(theta + alpha)| "
-                         "is not differentiable there, the linearization does not apply; "
-                         "choose alpha away from pi/2 - theta", S / p->L, fabs(c), GRAZE, st->th[i]);
-                return lce_params_key_error(p, "alpha", err, errlen, why);
-            }
-        }
+    if ((rc = grazing(st, err, errlen)) != LCE_OK) return rc;
     if (p->shadow && p->J > 0.0) {
         /* light.h: a beam whose cos(theta + alpha) keeps one sign along its length cannot
          * shade itself, and with a margin neither can its small perturbations: then the
@@ -454,7 +500,7 @@ int lce_stab_linearize(lce_stab *st, char *err, size_t errlen)
                                         "so the beam may shade itself, and the shading is not "
                                         "linearized; set shadow = off");
     }
-    int rc = stab_fields(st, st->th);
+    rc = stab_fields(st, st->th);
     if (rc == LCE_OK) rc = stab_assemble_full(st);
     if (rc != LCE_OK) {
         snprintf(err, errlen, "stability: the linearization failed (%s)", lce_strerror(rc));

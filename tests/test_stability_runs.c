@@ -172,6 +172,58 @@ START_TEST(test_growth_matches_sigma)
 }
 END_TEST
 
+START_TEST(test_grazing_one_sided)
+{
+    /* the limit-cycle scene: light along the straight beam (alpha = pi/2), every section at
+     * grazing incidence and dark, linearized by the odd part of its column (stability.h);
+     * seeded runs (the rod part of the leading eigenvector: an odd n_c perturbation would
+     * be negative in half the layers; its own part builds up in the first second) grow
+     * or decay at sigma below and above the threshold, at its frequency */
+    const double Js[2] = {2300.0, 3500.0};
+    for (int c = 0; c < 2; c++) {
+        lce_params p;
+        char kv[64];
+        load(&p, "oscill_sustained");
+        snprintf(kv, sizeof kv, "J=%g", Js[c]);
+        set(&p, kv);
+        lce_stab *st = analysed(&p);
+        ck_assert_int_eq(st->info.n_graze_odd, st->n_cs);
+        const lce_stab_mode *md = &st->modes[0];
+        double *xr = calloc((size_t)st->nf, sizeof *xr), *xi = calloc((size_t)st->nf, sizeof *xi);
+        lce_stab_mode vm;
+        ck_assert_int_eq(lce_stab_full_vector(st, md->re + 1e-6, md->im + 1e-6, xr, xi, &vm), LCE_OK);
+        double qmax = 0.0;
+        for (int a = 0; a < st->nqf; a++) qmax = fmax(qmax, fabs(xr[st->iq + a]));
+        for (int k = st->in; k < st->nf; k++) xr[k] = 0.0;
+        lce_split *s = lce_split_alloc(&p, NULL);
+        ck_assert_ptr_nonnull(s);
+        stab_seed(s, st, xr, 1e-6 / qmax);
+        const double t_end = 6.0;
+        const int nmax = (int)(t_end / p.dt) + 10;
+        double *t = malloc((size_t)nmax * sizeof *t), *y = malloc((size_t)nmax * sizeof *y);
+        const int n = stab_run(s, t_end, t, y, nmax);
+        int k0 = 0;
+        while (k0 < n && t[k0] < 2.0) k0++;
+        lce_osc_opts o;
+        lce_osc_defaults(&o, p.L);
+        o.static_tol = 1e-12;
+        lce_osc r;
+        ck_assert_int_eq(lce_osc_analyze(&o, n - k0, t + k0, y + k0, NULL, NULL, NULL, &r), LCE_OK);
+        const double f = md->im / (2.0 * 3.14159265358979323846);
+        fprintf(stderr, "oscill_sustained (alpha = pi/2, one-sided at %d sections), J = %g: sigma %+.5f, run "
+                "%+.5f 1/s (diff %.2e); freq %.5f Hz, run %.5f (rel. %.2e); amplitude %.2e L\n",
+                st->info.n_graze_odd, Js[c], md->re, r.growth_per_s, r.growth_per_s - md->re, f, r.freq_Hz,
+                r.freq_Hz / f - 1.0, r.amp_m / p.L);
+        ck_assert_double_lt(fabs(r.growth_per_s - md->re), 5e-3);
+        ck_assert_double_lt(fabs(r.freq_Hz / f - 1.0), 1e-3);
+        ck_assert_double_lt(r.amp_m, 1e-4 * p.L);
+        free(t); free(y); free(xr); free(xi);
+        lce_split_free(s);
+        lce_stab_free(st);
+    }
+}
+END_TEST
+
 static double threshold(const lce_params *p, double lo, double hi, int points, double *freq)
 {
     char err[1024];
@@ -261,6 +313,7 @@ Suite *stability_runs_suite(void)
     tcase_add_test(tc, test_steady_fallbacks);
     tcase_add_test(tc, test_growth_matches_sigma);
     tcase_add_test(tc, test_threshold_vs_runs);
+    tcase_add_test(tc, test_grazing_one_sided);
     tcase_add_test(tc, test_threshold_converges);
     suite_add_tcase(s, tc);
     return s;
