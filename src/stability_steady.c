@@ -40,6 +40,11 @@ static int fields(lce_stab *st, const double *th, double jbar)
     const lce_params *p = st->p;
     const int nz = st->n_z, ncs = st->n_cs;
     lce_light_surface(p, jbar, ncs, st->lit, th, st->Js, st->face);
+    /* inside the grazing band the light is taken as none (at most GRAZE Jbar: cos(pi/2)
+     * is 6e-17, not 0, in floating point); the straight beam along the light is then
+     * exactly its equilibrium, which lce_stab_linearize treats by the odd part */
+    for (int i = 0; i < ncs; i++)
+        if (fabs(cos(th[i] + p->alpha)) < GRAZE) st->Js[i] = 0.0;
     double *H = st->work;   /* [ncs nz] */
     for (int i = 0; i < ncs; i++) {
         double *n = st->nc + (size_t)i * nz;

@@ -546,15 +546,22 @@ START_TEST(test_refusals)
     load(&p, "oscill");
     set(&p, "J=0");
     ck_assert_int_eq(lce_stab_applies(&p, err, sizeof err), LCE_OK);
-    /* light along the straight beam (the oscill scene): grazing at every section */
+    /* light along the straight beam (the oscill scene, alpha = pi/2): every section at
+     * grazing and dark, linearized by its odd part; with an axial tip load (internal
+     * force) the even part would act back: refused */
     load(&p, "oscill");
     set(&p, "decay=on");
     set(&p, "tau=1");
-    ck_assert_int_eq(lce_stab_applies(&p, err, sizeof err), LCE_OK);
-    lce_stab *st = lce_stab_alloc(&p, NULL);
+    lce_stab *st = analysed(&p, 0);
+    ck_assert_int_eq(st->info.n_graze_odd, st->n_cs);
+    fprintf(stderr, "oscill, decay = on, tau = 1: one-sided at %d sections, leading %+.5f %+.3fi 1/s\n",
+            st->info.n_graze_odd, st->modes[0].re, st->modes[0].im);
+    lce_stab_free(st);
+    set(&p, "tip_force_x=-1e-8");
+    st = lce_stab_alloc(&p, NULL);
     ck_assert_msg(lce_stab_steady(st, NULL, err, sizeof err) == LCE_OK, "%s", err);
     ck_assert_int_eq(lce_stab_linearize(st, err, sizeof err), LCE_EPARSE);
-    ck_assert_msg(strstr(err, "key 'alpha'") && strstr(err, "grazes"), "%s", err);
+    ck_assert_msg(strstr(err, "key 'alpha'") && strstr(err, "grazes") && strstr(err, "loaded"), "%s", err);
     fprintf(stderr, "refused: %s\n", err);
     lce_stab_free(st);
     /* shadow = on: where cos(theta + alpha) keeps its sign along the beam no shadow can

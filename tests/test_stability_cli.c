@@ -61,7 +61,7 @@ START_TEST(test_refusals)
         {{NULL}, "key 'decay'"},   /* oscill: decay = off */
         {{"--set", "decay=on", "--set", "pulse_on=0.2", "--set", "pulse_off=1", NULL}, "key 'pulse_off'"},
         {{"--set", "decay=on", "--set", "inertia=off", NULL}, "key 'inertia'"},
-        {{"--set", "decay=on", NULL}, "key 'alpha'"},   /* pi/2: grazing on the straight beam */
+        {{"--set", "decay=on", "--set", "tip_force_x=-1e-8", NULL}, "key 'alpha'"},   /* grazing, loaded */
         {{"--set", "decay=on", "--set", "alpha=1.2", "--find", "J=100", NULL}, "--find"},
         {{"--set", "decay=on", "--set", "alpha=1.2", "--find", "J=3:1", NULL}, "LO < HI"},
         {{"--set", "decay=on", "--set", "alpha=1.2", "--find", "n_s=8:16", NULL}, "real-valued"},
