@@ -201,9 +201,11 @@ START_TEST(test_rod_linearization)
     ck_assert_double_lt(wd, 1e-7 * dmax);
     /* M and C from the Newmark step's Jacobian (a dynamic rod at the same state, at rest;
      * without Kelvin-Voigt, whose step factor 1/(1 + zeta/dt) is not of the form C/dt: it
-     * is checked by the dark cantilever and the seeded runs) */
+     * is checked by the dark cantilever and the seeded runs), on the plain Newmark step
+     * (rho_inf = 1: generalized-alpha weights the residual's terms by alpha_m, alpha_f) */
     lce_params pd = p;
     pd.eta = 0.0;
+    pd.rho_inf = 1.0;
     lce_rod *rd = lce_rod_alloc(&pd, st->S, st->n_s, NULL);
     ck_assert_ptr_nonnull(rd);
     rod_priv *P = rd->priv;
