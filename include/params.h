@@ -17,6 +17,7 @@
 typedef enum { LCE_BC_CLAMPED_CLAMPED = 0, LCE_BC_CLAMPED_FREE = 1 } lce_bc;
 typedef enum { LCE_FX_BOTH = 0, LCE_FX_CHEMICAL = 1, LCE_FX_THERMAL = 2 } lce_effects;
 typedef enum { LCE_HEAT_AUTO = 0, LCE_HEAT_CN = 1, LCE_HEAT_LUMPED = 2 } lce_heat_model;
+typedef enum { LCE_RODSOLVE_AUTO = 0, LCE_RODSOLVE_NEWTON = 1 } lce_rod_solver;
 
 #define LCE_PARAMS_MAXKEYS 96
 
@@ -64,6 +65,7 @@ typedef struct {
     double split_tol;        /* relative change of curvature/stretch ending the split iteration */
     int split_max;           /* split iterations before the step is retried smaller */
     lce_heat_model heat_model;
+    lce_rod_solver rod_solver; /* auto: the closed form where it fits (rod.h); newton: never */
     /* where each key was last set, for error messages: line_of[k] > 0 a line of `file`,
      * -1 the command line (--set), 0 the default.  Not a physical parameter. */
     char name[64];           /* scene name: the file's base name without ".scene" */

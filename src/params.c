@@ -36,6 +36,7 @@ typedef struct {
 static const char *const BC_WORDS[] = {"clamped-clamped", "clamped-free", NULL};
 static const char *const FX_WORDS[] = {"both", "chemical", "thermal", NULL};
 static const char *const HEAT_WORDS[] = {"auto", "cn", "lumped", NULL};
+static const char *const ROD_WORDS[] = {"auto", "newton", NULL};
 static const char *const BOOL_WORDS[] = {"off", "on", NULL};
 
 #define D(n, def, lo, hi, open, u, doc) {#n, K_DBL, offsetof(lce_params, n), def, lo, hi, open, NULL, u, doc}
@@ -104,6 +105,7 @@ static const key_t_ KEYS[] = {
     D(split_tol, 1e-6, 0, 1, 1, "-", "staggered iteration: relative change of curvature and stretch that ends it"),
     I(split_max, 30, 1, 10000, "-", "staggered iterations before the step is retried smaller"),
     EN(heat_model, LCE_HEAT_AUTO, HEAT_WORDS, "heat stage: cn (Crank-Nicolson through the thickness), lumped (two-scale: exact mean, quasi-steady profile) or auto (two-scale where its lag is <= 1e-4, else CN)"),
+    EN(rod_solver, LCE_RODSOLVE_AUTO, ROD_WORDS, "quasi-static rod: auto (the closed form where it is exact -- clamped-free, no gravity or tip load, so f = 0 by statics -- else Newton) or newton (Newton on the linear-theta element everywhere: the benchmark's full model; with quad_s = 2 it takes the two sections' mean)"),
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 

@@ -270,7 +270,10 @@ lce_rod *lce_rod_alloc(const lce_params *p, const double *S, int n_s, int *rc)
     }
     P->need_init = P->dyn;
     P->fresh = 1;
-    lce_rod_set_method(r, LCE_ROD_AUTO);
+    /* rod_solver = newton: Newton also where the closed form is exact (the benchmark's
+     * full model); dynamics is Newton either way */
+    lce_rod_set_method(r, p->rod_solver == LCE_RODSOLVE_NEWTON && !P->dyn ? LCE_ROD_STATIC
+                                                                          : LCE_ROD_AUTO);
     start_state(r, P);
     r->load_substeps = 1;
     if (rc) *rc = LCE_OK;
