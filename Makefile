@@ -5,7 +5,7 @@
 #   make asan test                               the same under ASan + UBSan
 #   make regress-full                            full scenes' outputs bit-identical to the record
 #   make plot RUN=DIR                            the figures of one run, into DIR
-#   make bench | make plots | make docs | make dist | make fuzz FUZZ_SECONDS=600 (each of two parsers)
+#   make bench | make bench-variants | make plots | make docs | make dist | make fuzz FUZZ_SECONDS=600 (each of two parsers)
 CC      ?= gcc
 PKGS    := lapacke openblas check
 # Recursive on purpose: evaluated after `deps` has installed pkg-config on a fresh machine.
@@ -44,7 +44,7 @@ CASE    ?= bend
 ARGS    ?=
 VERSION := $(shell cat VERSION)
 
-.PHONY: all deps deps-plots deps-sweep run test asan bench plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
+.PHONY: all deps deps-plots deps-sweep run test asan bench bench-variants plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
 all: $(BIN)
 
 # Install what a fresh Debian lacks: .ci/deps.sh asks dpkg-query for each package and,
@@ -135,8 +135,14 @@ regress-full: $(BIN)
 regress-update: $(BIN)
 	@./tests/regress.sh $(BIN) update
 
+# Speed against error against the full model (docs/bench.md; not part of make test: a few
+# minutes, BENCH_REPS=1 for a quick pass).  bench-variants: issue 11's variants, each
+# against its own full-model reference (cached in out/bench_ref/ until src/ changes).
 bench: $(BIN)
 	OPENBLAS_NUM_THREADS=1 ./plots/bench.sh $(BIN)
+
+bench-variants: $(BIN)
+	OPENBLAS_NUM_THREADS=1 ./plots/bench_variants.sh $(BIN) $(VARIANT_SCENES)
 
 # The paper's figures from fresh default runs in $(BUILD)/paper (never from out/).
 plots: $(BIN) | deps-plots

@@ -8,10 +8,12 @@
 #   run only.  -q: print only the summary line.  BIN defaults to bin/lcebeam.
 #
 # The reference is the variant with every shortcut off and every discretization
-# parameter refined: heat_model = cn, quad_s = 1 (Newton-equivalent linear-theta rod),
+# parameter refined: heat_model = cn, quad_s = 1 with rod_solver = newton (Newton on the
+# linear-theta rod, also where the closed form fits),
 # n_s = 160, n_z = 32, dt = 0.0125, rtol = 1e-6, atol = 1e-10, split_tol = 1e-9
 # (oscill: n_s = 96, n_z = 16, dt = 1.25e-4, fixed steps, rho_inf = 1: no numerical
-# damping).  A second reference at half
+# damping).  The scene's decay setting is kept (pass decay=on as a variant for the cis
+# relaxation; the benchmark's reference, plots/bench_lib.sh, turns it on).  A second reference at half
 # that resolution (n_s = 80, n_z = 16, dt = 0.025; oscill n_s = 48, n_z = 8, dt = 2.5e-4)
 # estimates the reference's own error: for second-order convergence it is
 # |REF - REF_HALF|/3, printed as `ref_err`.  Reference runs are cached in
@@ -59,8 +61,8 @@ if [ "$inertia" = on ]; then
   HALF="heat_model=cn n_s=48 n_z=8 dt=2.5e-4 adapt=off split_tol=1e-9 rho_inf=1"
   kind=oscill
 else
-  REF="heat_model=cn quad_s=1 n_s=160 n_z=32 dt=0.0125 rtol=1e-6 atol=1e-10 split_tol=1e-9"
-  HALF="heat_model=cn quad_s=1 n_s=80 n_z=16 dt=0.025 rtol=1e-6 atol=1e-10 split_tol=1e-9"
+  REF="heat_model=cn rod_solver=newton quad_s=1 n_s=160 n_z=32 dt=0.0125 rtol=1e-6 atol=1e-10 split_tol=1e-9"
+  HALF="heat_model=cn rod_solver=newton quad_s=1 n_s=80 n_z=16 dt=0.025 rtol=1e-6 atol=1e-10 split_tol=1e-9"
   if [ "$bc" = clamped-clamped ]; then kind=stress; else kind=tip; fi
 fi
 key=$(printf '%s|%s|%s' "$(cat "$FILE")" "$VAR" "$REF" | cksum | awk '{print $1}')

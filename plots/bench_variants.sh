@@ -1,0 +1,96 @@
+#!/bin/sh
+# bench_variants.sh -- issue 11's variants against their own full-model references
+# (make bench-variants).
+#
+# Each variant is the shipped scene with one key changed (--set), run as a user would:
+# the discretization and the shortcuts are the program's own choice (whatever the code
+# does for that variant today; n_s, n_z, steps and the shortcuts taken are columns).  Its
+# reference is the same variant in the full model (plots/bench_lib.sh: heat_model = cn,
+# rod_solver = newton, decay = on, refined in every parameter; the reference's own error
+# |REF - REF_HALF|/3), computed once and cached in out/bench_ref/ by the scene file, the
+# variant, the reference settings and the source tree.  The same variant is also run
+# with decay = on (the one shortcut the program warns about and does not take itself),
+# so the table shows what remains of the error without it.
+# Targets (issue 11): bend max tip error over the 30 s <= 1e-4 L; photostress history
+# <= 1e-3 of saturation; oscill frequency <= 1e-3, amplitude <= 1 %.
+# Writes data/bench_variants.tsv and data/bench_variants.md.  One run each (a wall time
+# is an indication only; the machine is shared).
+#
+# usage: plots/bench_variants.sh BIN [SCENE...]   (from the project root)
+set -eu
+BIN=${1:-bin/lcebeam}
+[ $# -gt 0 ] && shift
+ONLY="$*"
+OUT=out/bench_variants
+mkdir -p $OUT data
+export OPENBLAS_NUM_THREADS=1
+. plots/bench_lib.sh
+start=$(date +%s)
+load0=$(cut -d' ' -f1-3 /proc/loadavg)
+
+variants() { cat <<'EOF2'
+bend|effects=both
+bend|effects=chemical
+bend|effects=thermal
+bend|h=5e-6
+bend|h=20e-6
+bend|h=50e-6
+bend|h=200e-6
+bend|J=40
+bend|J=4000
+bend|alpha=0.3
+bend|alpha=3.141592653589793
+bend|gravity=9.81
+bend|inertia=on
+photostress|J=400
+photostress|J=1000
+photostress|h_c=5
+photostress|h_c=25
+photostress|decay=on
+oscill|J=5e3
+oscill|J=2e4
+oscill|alpha=1.2
+EOF2
+}
+
+TSV=data/bench_variants.tsv
+echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(git describe --always --dirty 2>/dev/null || echo unknown); errors against each variant's full-model reference (e1 e2 e3 as in data/bench.tsv); as_is = the variant as the program runs it, decay_on = the same with decay = on" > $TSV
+echo "# scene	variant	shortcuts	n_s	n_z	steps	wall_s	e1	e2	e3	verdict	don_e1	don_e2	don_e3	don_verdict	ref_e1	ref_e2	ref_e3	warnings" >> $TSV
+i=0
+variants | while IFS='|' read scene var; do
+  case " $ONLY " in "  ") ;; *" $scene "*) ;; *) continue ;; esac
+  i=$((i + 1))
+  echo "bench-variants: $scene $var" >&2
+  k=$(kind $scene)
+  if ! c=$(refdir $scene $var); then
+    printf '%s\t%s\treference failed\n' $scene "$var" >> $TSV; continue
+  fi
+  d=$OUT/v$i; dd=$OUT/v${i}_decay
+  if r=$(run_once $scene $d $var); then
+    # shellcheck disable=SC2086
+    set -- $r; e=$(errors $k $d $c/ref)
+  else
+    set -- nan nan failed; e="nan nan nan"
+  fi
+  wall=$1; steps=$3
+  if run_once $scene $dd $var decay=on > /dev/null; then ed=$(errors $k $dd $c/ref); else ed="nan nan nan"; fi
+  ns=$(awk -F'\t' '$1=="n_s"{print $2}' $d/summary.tsv 2>/dev/null || true)
+  nz=$(awk -F'\t' '$1=="n_z"{print $2}' $d/summary.tsv 2>/dev/null || true)
+  nw=$(awk -F'\t' '$1=="warnings" && $2 != "" && $2 != "none" {print $2}' $d/summary.tsv 2>/dev/null | sed 's/\t/ /g' || true)
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $scene "$var" "$(shortcuts $d 2>/dev/null || echo -)" "$ns" "$nz" "$steps" "$wall" \
+    "$(echo $e | tr ' ' '\t')" "$(verdict $k "$e")" "$(echo $ed | tr ' ' '\t')" "$(verdict $k "$ed")" \
+    "$(referr $k $c | tr ' ' '\t')	${nw:--}" >> $TSV
+done
+took=$(( $(date +%s) - start ))
+load1=$(cut -d' ' -f1-3 /proc/loadavg)
+{
+  echo "$(sed -n '1s/^# //p' $TSV); load average $load0 (start), $load1 (end); $took s."
+  echo
+  echo "| scene | variant | shortcuts taken | n_s | n_z | steps | error 1 | error 2 | error 3 | target | with decay = on: e1 | e2 | e3 | | reference's own error | warnings |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  awk -F'\t' '!/^#/ { v = ($11 == "FAIL") ? "**FAIL**" : $11; w = ($15 == "FAIL") ? "**FAIL**" : $15
+    r = $16 " " $17 " " $18; gsub(/ -/, "", r)
+    wn = ($19 == "-") ? "-" : substr($19, 1, 60) "..."
+    printf "| %s | `%s` | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,$4,$5,$6,$8,$9,$10,v,$12,$13,$14,w,r,wn}' $TSV
+} > data/bench_variants.md
+cat data/bench_variants.md
