@@ -144,15 +144,16 @@ verdict() {
 }
 
 # refdir SCENE VARIANT...: the cached full-model reference pair of a variant: computes
-# REF and REF_HALF once (keyed by the scene file, the variant, the settings and the
-# source tree), prints the directory holding ref/ and half/.
+# REF and REF_HALF once (keyed by the scene file, the variant and the reference settings:
+# every discretization key is explicit, so the program's own choices do not enter),
+# prints the directory holding ref/ and half/.  BENCH_REF_FRESH=1 recomputes (after a
+# change of the physics in src/).
 refdir() {
   _sc=$1; shift
   _r=$(ref_settings $_sc REF "$@"); _hf=$(ref_settings $_sc REF_HALF "$@")
-  _src=$(git rev-parse HEAD:src 2>/dev/null || echo nogit)
-  [ -z "$(git status --porcelain src include 2>/dev/null)" ] || _src="$_src-dirty-$(cat src/*.c include/*.h | cksum | awk '{print $1}')"
-  _key=$(printf '%s|%s|%s|%s|%s' "$(cat data/$_sc.scene)" "$*" "$_r" "$_hf" "$_src" | cksum | awk '{print $1}')
+  _key=$(printf '%s|%s|%s|%s' "$(cat data/$_sc.scene)" "$*" "$_r" "$_hf" | cksum | awk '{print $1}')
   _c=out/bench_ref/${_sc}_$_key
+  [ "${BENCH_REF_FRESH:-0}" = 1 ] && [ ! -f $_c/.fresh.$$ ] && rm -rf $_c && mkdir -p $_c && : > $_c/.fresh.$$
   mkdir -p $_c
   # shellcheck disable=SC2086
   if [ ! -f $_c/ref/history.tsv ]; then echo "bench: reference $_sc $* ($_r)" >&2; run_once $_sc $_c/ref "$@" $_r > $_c/ref.time; fi
