@@ -7,8 +7,9 @@
 #   - a ladder of rungs (resolutions, with the shortcuts the program takes at them: the
 #     `shortcuts` column), each run BENCH_REPS times (default 5) with one thread: medians
 #     of the solve time (`wall_s` of summary.tsv) and of the whole process;
-#   - instructions of the whole process under callgrind (BENCH_CALLGRIND=0: skipped;
-#     oscill only at its default rung, the others at every rung);
+#   - instructions of the whole process under callgrind (BENCH_CALLGRIND=0: skipped):
+#     bend at every rung, photostress at r2 (default) and f2, oscill at r2 (default;
+#     ~7 min under callgrind on a loaded machine);
 #   - one row per shortcut: the scene's defaults with that one shortcut off, and the
 #     shortcut's own error = the defaults against that run (same discretization);
 #   - every row judged against issue 11's target (bend max tip error 1e-4 L, photostress
@@ -132,7 +133,7 @@ for scene in $SCENES; do
     # shellcheck disable=SC2086
     set -- $(run_rung $scene $d $REPS $settings)
     ins=-
-    if [ $CG = 1 ] && { [ $scene != oscill ] || [ $tag = $def ]; }; then
+    if [ $CG = 1 ] && { [ $scene = bend ] || [ $tag = $def ] || [ $tag = f2 ]; }; then
       # shellcheck disable=SC2086
       ins=$(instructions $scene $settings)
     fi

@@ -144,14 +144,18 @@ verdict() {
 }
 
 # refdir SCENE VARIANT...: the cached full-model reference pair of a variant: computes
-# REF and REF_HALF once (keyed by the scene file, the variant and the reference settings:
-# every discretization key is explicit, so the program's own choices do not enter),
+# REF and REF_HALF once (keyed by the physical parameters in force -- `lcebeam params`
+# down to n_s, and mesh_grade -- and the reference settings: every other discretization
+# key is explicit, so neither the program's own choices nor a scene file's discretization
+# lines enter),
 # prints the directory holding ref/ and half/.  BENCH_REF_FRESH=1 recomputes (after a
 # change of the physics in src/).
 refdir() {
   _sc=$1; shift
   _r=$(ref_settings $_sc REF "$@"); _hf=$(ref_settings $_sc REF_HALF "$@")
-  _key=$(printf '%s|%s|%s|%s' "$(cat data/$_sc.scene)" "$*" "$_r" "$_hf" | cksum | awk '{print $1}')
+  # shellcheck disable=SC2046
+  _phys=$($BIN params data/$_sc.scene $(sets "$@") 2>/dev/null | awk '$1 == "n_s" {d = 1} !d || $1 == "mesh_grade"')
+  _key=$(printf '%s|%s|%s' "$_phys" "$_r" "$_hf" | cksum | awk '{print $1}')
   _c=out/bench_ref/${_sc}_$_key
   [ "${BENCH_REF_FRESH:-0}" = 1 ] && [ ! -f $_c/.fresh.$$ ] && rm -rf $_c && mkdir -p $_c && : > $_c/.fresh.$$
   mkdir -p $_c
