@@ -406,6 +406,13 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
         memcpy(P->u, P->u_acc, (size_t)N * sizeof *P->u);
         if (dyn) rod_ga_start(P, dts);   /* the time integrator's predictor */
         if (P->bad) P->lu_ok = 0;
+        if (dyn && P->lu_ok) {   /* reuse across steps, unless it failed lately */
+            P->lu_old = P->lu_skip == 0;
+            if (P->lu_skip > 0) {
+                P->lu_skip--;
+                P->lu_ok = 0;
+            }
+        }
         if (dyn) rod_prep_step(P, dts);
         if (P->meth->newton && !P->bad) rod_predict(P, dyn, dts, eb, ks);
     }
@@ -647,6 +654,8 @@ void lce_rod_state(lce_rod *r, lce_state *st)
     LCE_STATE_I(st, "rod.lu_dyn", &P->lu_dyn, 1);
     LCE_STATE_D(st, "rod.lu_dt", &P->lu_dt, 1);
     LCE_STATE_I(st, "rod.j_at_u", &P->j_at_u, 1);
+    LCE_STATE_I(st, "rod.lu_old", &P->lu_old, 1);
+    LCE_STATE_I(st, "rod.lu_skip", &P->lu_skip, 1);
     LCE_STATE_D(st, "rod.J.ab", P->J->ab, (size_t)P->J->ldab * (size_t)P->J->n);
     LCE_STATE_I(st, "rod.J.ipiv", P->J->ipiv, P->J->n);
     LCE_STATE_D(st, "rod.J.rdiag", P->J->rdiag, P->J->n);

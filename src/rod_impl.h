@@ -114,6 +114,9 @@ typedef struct rod_priv {
     int lu_dyn;
     double lu_dt;
     int j_at_u;           /* J holds the (unfactored) Jacobian at u */
+    int lu_old;           /* dynamic: the LU dates from an earlier step (rod_newton) */
+    int lu_skip;          /* dynamic: steps left that start with a fresh LU because
+                           * the last reuse across steps failed (REUSE_SKIP) */
     const struct rod_method *meth;
     int fresh;            /* next call starts a new step (predictor) */
     int bad;              /* last call failed: restart from the accepted state */

@@ -365,13 +365,15 @@ END_TEST
 
 START_TEST(rod_failure_names_the_setting_that_cures_it)
 {
-    /* oscill with C_ch = 0.1 (12 times the curvature) on the energy-conserving step
-     * (rho_inf = 1; generalized-alpha's dissipation at 0.75 damps the whip and passes): the
-     * 16 graded elements whip, Newton fails at 0.46 s with every dt down to dt_min.  The advice names n_s (from the
-     * elements' turning, capped at 4 times) and dt; the run with them passes that time. */
+    /* oscill with C_ch = 0.2 (25 times the curvature) on the energy-conserving step
+     * (rho_inf = 1): the 16 graded elements whip, Newton fails at 0.48 s with every dt
+     * down to dt_min.  (Whether such a whip fails is luck of the iterates: C_ch = 0.1, the
+     * case before, passes since dynamic steps start with a fresh LU, and fails at
+     * rho_inf = 0.75, which passed.)  The advice names n_s (from the elements' turning,
+     * capped at 4 times) and dt; the run with them passes that time. */
     lce_params p;
     load(&p, "oscill");
-    set(&p, "C_ch=0.1");
+    set(&p, "C_ch=0.2");
     set(&p, "rho_inf=1");
     set(&p, "t_end=1");
     set(&p, "dt_out=0.01");
@@ -382,7 +384,7 @@ START_TEST(rod_failure_names_the_setting_that_cures_it)
     rm_tmp();
     char adv[320];
     lce_split_advice(s, adv, sizeof adv);
-    fprintf(stderr, "oscill C_ch = 0.1: rc %d, stage '%s' at t %.4g: %s\n", rc, s->fail_stage, s->fail_t, adv);
+    fprintf(stderr, "oscill C_ch = 0.2: rc %d, stage '%s' at t %.4g: %s\n", rc, s->fail_stage, s->fail_t, adv);
     ck_assert_int_eq(rc, LCE_ENEWTON);
     ck_assert_str_eq(s->fail_stage, "rod");
     int n_s = 0;
@@ -400,7 +402,7 @@ START_TEST(rod_failure_names_the_setting_that_cures_it)
     mk_tmp();
     rc = run_into(s, tmpdir, NULL);
     rm_tmp();
-    fprintf(stderr, "oscill C_ch = 0.1 with n_s = %d, dt = %g: rc %d, t = %g\n", n_s, dt, rc, s->t);
+    fprintf(stderr, "oscill C_ch = 0.2 with n_s = %d, dt = %g: rc %d, t = %g\n", n_s, dt, rc, s->t);
     ck_assert_int_eq(rc, LCE_OK);
     lce_split_free(s);
 }
