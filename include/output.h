@@ -108,6 +108,9 @@ typedef struct {
  * zero-initialized table may be closed without having been opened.  LCE_OK, LCE_EIO or
  * LCE_ENOMEM (the table is then closed). */
 int lce_table_open(lce_table *t, lce_out *o, const char *name, int ncol, const char *const *cols);
+/* v as snprintf(buf, 25, "%.17g", v) writes it (byte for byte, computed without printf
+ * for 1e-16 <= |v| < 1e16: output_fmt.c); buf holds >= 25 bytes.  Returns the length. */
+int lce_fmt_g17(char *buf, double v);
 /* One row of ncol values (%.17g), buffered; the buffer goes out in whole rows. */
 void lce_table_row(lce_table *t, const double *v);
 /* Write what is buffered (whole rows).  LCE_OK or LCE_EIO. */

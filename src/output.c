@@ -695,8 +695,10 @@ void lce_table_row(lce_table *t, const double *v)
     if (t->used + ROW_MAX(t->ncol) > LCE_TABLE_WRITE) lce_table_flush(t);
     char *b = t->buf + t->used;
     size_t k = 0;
-    for (int c = 0; c < t->ncol; c++)
-        k += (size_t)snprintf(b + k, 26, c ? "\t%.17g" : "%.17g", v[c]);
+    for (int c = 0; c < t->ncol; c++) {
+        if (c) b[k++] = '\t';
+        k += (size_t)lce_fmt_g17(b + k, v[c]);
+    }
     b[k++] = '\n';
     t->used += k;
 }

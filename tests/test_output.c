@@ -6,6 +6,7 @@
 #include <check.h>
 #include <dirent.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -478,6 +479,54 @@ START_TEST(continued_tables)
 }
 END_TEST
 
+/* lce_fmt_g17 against snprintf "%.17g": random bit patterns over every exponent, random
+ * values of the tables' range, neighbours of powers of ten (where the exponent and the
+ * round-up carry change), exact ties of 18 significant digits (m 2^-25: ties to even)
+ * and the values it hands to snprintf (zero, subnormal, huge, non-finite). */
+static void fmt_same(double v, int *bad)
+{
+    char a[32], b[32];
+    int na = lce_fmt_g17(a, v), nb = snprintf(b, sizeof b, "%.17g", v);
+    if (na != nb || strcmp(a, b) != 0) {
+        if (*bad < 5) fprintf(stderr, "fmt_g17: %a: '%s', printf '%s'\n", v, a, b);
+        (*bad)++;
+    }
+}
+
+START_TEST(fmt_g17_is_printf)
+{
+    int bad = 0, n = 0;
+    uint64_t x = 88172645463325252ULL;
+    for (int i = 0; i < 10000; i++, n += 2) {
+        x ^= x << 13; x ^= x >> 7; x ^= x << 17;   /* xorshift64 */
+        double v;
+        memcpy(&v, &x, sizeof v);
+        fmt_same(v, &bad);
+        fmt_same(ldexp((double)(x >> 11), -53 - (int)(x % 90)) * ((x & 1) ? -1.0 : 1.0), &bad);
+    }
+    for (int p = -20; p <= 20; p++) {
+        const double t = pow(10.0, p);
+        double lo = t, hi = t;
+        for (int j = 0; j < 40; j++, n += 2) {
+            lo = nextafter(lo, 0.0);
+            hi = nextafter(hi, INFINITY);
+            fmt_same(lo, &bad);
+            fmt_same(hi, &bad);
+        }
+        fmt_same(t, &bad);
+        fmt_same(9.99999999999999999 * t, &bad);
+        n += 2;
+    }
+    for (int j = 1; j < 4000; j += 2, n++) fmt_same(ldexp((double)j, -25), &bad);
+    const double special[] = {0.0, -0.0, 1.0, -1.0, 0.5, 1e-300, 5e-324, 1e300, 1e16,
+                              9999999999999998.0, 1e-16, 0.1, 0.3, 2.0 / 3.0, INFINITY,
+                              -INFINITY, NAN, 0.0001, 0.00012345678901234567, 123456.5};
+    for (size_t j = 0; j < sizeof special / sizeof *special; j++, n++) fmt_same(special[j], &bad);
+    fprintf(stderr, "fmt_g17: %d values, %d differ from printf\n", n, bad);
+    ck_assert_int_eq(bad, 0);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("output");
@@ -495,6 +544,7 @@ int main(void)
     tcase_add_test(tc, failed_commit_is_reported);
     tcase_add_test(tc, split_run_with_a_table_in_the_way);
     tcase_add_test(tc, continued_tables);
+    tcase_add_test(tc, fmt_g17_is_printf);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
