@@ -66,9 +66,12 @@ void lce_band_free(lce_band *b)
     lce_free(b);
 }
 
+/* Only the band rows kl .. 2 kl + ku of each column: dgbtrf sets the kl rows of fill-in
+ * above them itself (and zeroing them cost ~10k instructions a Jacobian of the rod). */
 void lce_band_zero(lce_band *b)
 {
-    memset(b->ab, 0, (size_t)b->ldab * (size_t)b->n * sizeof *b->ab);
+    const int m = b->kl + b->ku + 1;
+    for (int j = 0; j < b->n; j++) memset(b->ab + b->kl + (long)j * b->ldab, 0, (size_t)m * sizeof *b->ab);
 }
 
 void lce_band_matvec(const lce_band *b, const double *x, double *y)
@@ -103,29 +106,67 @@ int lce_band_factor(lce_band *b)
  * except that U's diagonal is applied as the reciprocal kept at factor time (the
  * division was the latency of the back substitution): results agree with dgbtrs to
  * round-off (tests/test_linalg.c). */
+/* y[i] -= a c[i], i < m, two at a time (SSE2 pairs: the same operations, element by
+ * element, as the scalar loop; no contraction to FMA in ISO C mode). */
+typedef double v2d __attribute__((vector_size(16)));
+static inline __attribute__((always_inline)) void axpy_neg(double *y, double a, const double *c,
+                                                           const int m)
+{
+    const v2d av = {a, a};
+    int i = 0;
+    for (; i + 1 < m; i += 2) {
+        v2d yv, cv;
+        memcpy(&yv, y + i, sizeof yv);
+        memcpy(&cv, c + i, sizeof cv);
+        yv -= av * cv;
+        memcpy(y + i, &yv, sizeof yv);
+    }
+    if (i < m) y[i] -= a * c[i];
+}
+
+/* One right-hand side; kl and kd = kl + ku compile-time constants where inlined with
+ * them (the rod's kl = ku = 5: the inner loops unrolled), the same operations in the
+ * same order either way.  0, or j + 1 for a zero pivot U(j, j). */
+static inline __attribute__((always_inline)) int band_solve1(const lce_band *b, double *x,
+                                                             const int kl, const int kd)
+{
+    const int n = b->n, ld = b->ldab;
+    for (int j = 0; j < n - 1; j++) {      /* L: unit lower, kl multipliers a column */
+        const int l = b->ipiv[j] - 1;
+        const double xj = x[l];
+        if (l != j) {
+            x[l] = x[j];
+            x[j] = xj;
+        }
+        const double *c = b->ab + kd + 1 + (long)j * ld;
+        if (j + kl < n) {
+            axpy_neg(x + j + 1, xj, c, kl);
+        } else {
+            for (int i = 0; i < n - 1 - j; i++) x[j + 1 + i] -= xj * c[i];
+        }
+    }
+    for (int j = n - 1; j >= 0; j--) {     /* U: upper, kl + ku superdiagonals */
+        const double *c = b->ab + (long)j * ld;
+        if (b->rdiag[j] == 0.0) return j + 1;   /* singular U (dgbtrf reported it) */
+        const double xj = x[j] * b->rdiag[j];
+        x[j] = xj;
+        if (j >= kd) {
+            axpy_neg(x + j - kd, xj, c, kd);
+        } else {
+            for (int i = 0; i < j; i++) x[i] -= xj * c[kd + i - j];
+        }
+    }
+    return 0;
+}
+
 int lce_band_solve(lce_band *b, double *B, int nrhs, int ldb)
 {
-    const int n = b->n, kl = b->kl, kd = b->kl + b->ku, ld = b->ldab;
+    const int n = b->n, kl = b->kl, kd = b->kl + b->ku;
     if (n < 0 || nrhs < 0 || ldb < (n > 1 ? n : 1)) return -1;
     for (int r = 0; r < nrhs; r++) {
         double *x = B + (long)r * ldb;
-        for (int j = 0; j < n - 1; j++) {      /* L: unit lower, kl multipliers a column */
-            const int lm = kl < n - 1 - j ? kl : n - 1 - j, l = b->ipiv[j] - 1;
-            const double xj = x[l];
-            if (l != j) {
-                x[l] = x[j];
-                x[j] = xj;
-            }
-            const double *c = b->ab + kd + 1 + (long)j * ld;
-            for (int i = 0; i < lm; i++) x[j + 1 + i] -= xj * c[i];
-        }
-        for (int j = n - 1; j >= 0; j--) {     /* U: upper, kl + ku superdiagonals */
-            const double *c = b->ab + (long)j * ld;
-            if (b->rdiag[j] == 0.0) return j + 1;   /* singular U (dgbtrf reported it) */
-            const double xj = x[j] * b->rdiag[j];
-            x[j] = xj;
-            for (int i = j - kd < 0 ? 0 : j - kd; i < j; i++) x[i] -= xj * c[kd + i - j];
-        }
+        const int rc = kl == 5 && kd == 10 ? band_solve1(b, x, 5, 10) : band_solve1(b, x, kl, kd);
+        if (rc) return rc;
     }
     return 0;
 }

@@ -118,6 +118,15 @@ int rod_newton(lce_rod *r, rod_priv *P, int dyn, double dt, const double *eb, co
         if (lce_band_solve(P->J, P->du, 1, P->N) != 0) return LCE_ELAPACK;
         double dn = du_norm(P, P->du, P->u), alpha = 1.0;
         int ok = 0;
+        if (!fresh && dyn && !r->true_newton && dn <= TOL_DU && dn_prev > 0 &&
+            dn <= RHO_REUSE * dn_prev) {
+            /* the last update of a solve that contracts: taken without its residual
+             * (the stopping test is on the update; the residual reported is the one
+             * before it) -- one residual less per dynamic step */
+            for (int i = 0; i < P->N; i++) P->u[i] += P->du[i];
+            r->residual = rn;
+            return LCE_OK;
+        }
         if (!fresh) {   /* reused factors: full step, kept only if it contracts */
             for (int i = 0; i < P->N; i++) P->ut[i] = P->u[i] + P->du[i];
             rc = rod_evaluate(P, P->ut, dyn, dt, eb, ks, P->R, NULL, &rt);
