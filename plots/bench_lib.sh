@@ -144,7 +144,7 @@ verdict() {
 }
 
 # refdir SCENE VARIANT...: the cached full-model reference pair of a variant: computes
-# REF and REF_HALF once (keyed by the physical parameters in force -- `lcebeam params`
+# REF and REF_HALF once (keyed by the physical parameters in force -- the key lines of `lcebeam params`
 # down to n_s, and mesh_grade -- and the reference settings: every other discretization
 # key is explicit, so neither the program's own choices nor a scene file's discretization
 # lines enter),
@@ -154,7 +154,7 @@ refdir() {
   _sc=$1; shift
   _r=$(ref_settings $_sc REF "$@"); _hf=$(ref_settings $_sc REF_HALF "$@")
   # shellcheck disable=SC2046
-  _phys=$($BIN params data/$_sc.scene $(sets "$@") 2>/dev/null | awk '$1 == "n_s" {d = 1} !d || $1 == "mesh_grade"')
+  _phys=$($BIN params data/$_sc.scene $(sets "$@") 2>/dev/null | awk '$2 != "=" {next} $1 == "n_s" {d = 1} !d || $1 == "mesh_grade"')
   _key=$(printf '%s|%s|%s' "$_phys" "$_r" "$_hf" | cksum | awk '{print $1}')
   _c=out/bench_ref/${_sc}_$_key
   [ "${BENCH_REF_FRESH:-0}" = 1 ] && [ ! -f $_c/.fresh.$$ ] && rm -rf $_c && mkdir -p $_c && : > $_c/.fresh.$$
