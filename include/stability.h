@@ -173,10 +173,13 @@ typedef struct {
     double crit[LCE_STAB_MAXCROSS];       /* key values where sigma = 0 */
     double crit_freq[LCE_STAB_MAXCROSS];  /* onset frequency there [Hz] */
     double crit_width[LCE_STAB_MAXCROSS]; /* final bracket width [key's unit] */
+    int crit_refined[LCE_STAB_MAXCROSS];  /* 1: to rtol; 0: the bracket only, a point
+                                           * inside not analysable (cross_note) */
     int crit_dir[LCE_STAB_MAXCROSS];      /* +1 sigma rises through 0 with key, -1 falls */
     int n_eval, n_full_eig, n_tracked;    /* evaluations, full eigen solves, tracked */
     int n_skipped;                        /* grid points where the analysis did not apply */
     char note[256];                       /* the first reason a point was skipped */
+    char cross_note[256];                 /* the first reason a crossing stayed a bracket */
     int steady_worst;                     /* the most expensive steady method used */
 } lce_stab_find_result;
 
@@ -184,7 +187,10 @@ void lce_stab_find_defaults(lce_stab_find_opts *o);
 /* Sample sigma(key) = max Re(lambda) on the grid (each point continuing the steady state
  * of the previous one), then refine every sign change (the first only, unless all) by
  * Brent's method on the leading eigenvalue, tracked by inverse iteration from the last
- * one.  p is not changed (copies are).  LCE_OK (n_cross may be 0); LCE_EPARSE for a bad
+ * one.  A sign change whose bracket holds a value the analysis does not apply to (an
+ * equilibrium at grazing incidence, say) is a crossing with crit_refined = 0: crit the
+ * better end of the bracket reached, crit_width its width.  p is not changed (copies
+ * are).  LCE_OK (n_cross may be 0); LCE_EPARSE for a bad
  * key or range, or a value the scene refuses (err says which); LCE_ENOMEM. */
 int lce_stab_find(const lce_params *p, const lce_stab_find_opts *o, lce_stab_find_result *res,
                   char *err, size_t errlen);

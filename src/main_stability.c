@@ -235,8 +235,14 @@ static int write_find(const lce_params *p, const stab_opts *so, const lce_stab_f
         put(sum, len, o, "critical_width%s\t%.3g\ncritical_direction%s\t%s\n", sfx, res->crit_width[c], sfx,
             res->crit_dir[c] > 0 ? "destabilizing (sigma rises through 0 with the key)"
                                  : "restabilizing (sigma falls through 0 with the key)");
-        msg("%s: sigma = 0 at %s = %.9g (frequency %.6g Hz, %s)", p->name, so->key, res->crit[c],
-            res->crit_freq[c], res->crit_dir[c] > 0 ? "destabilizing" : "restabilizing");
+        put(sum, len, o, "critical_refined%s\t%s\n", sfx, res->crit_refined[c] ? "yes" : "no");
+        if (res->crit_refined[c])
+            msg("%s: sigma = 0 at %s = %.9g (frequency %.6g Hz, %s)", p->name, so->key, res->crit[c],
+                res->crit_freq[c], res->crit_dir[c] > 0 ? "destabilizing" : "restabilizing");
+        else
+            msg("%s: sigma changes sign (%s) within %.4g of %s = %.6g (frequency %.6g Hz), not refined: "
+                "not analysable inside (%s)", p->name, res->crit_dir[c] > 0 ? "destabilizing" : "restabilizing",
+                res->crit_width[c], so->key, res->crit[c], res->crit_freq[c], res->cross_note);
     }
     if (!res->n_cross)
         msg("%s: no crossing of sigma = 0 for %s in [%g, %g] (%d points)", p->name, so->key, so->lo, so->hi,

@@ -34,6 +34,7 @@ typedef struct {
     lce_params q;             /* the scene at the key value being evaluated */
     double *th;               /* warm start (the last steady state's angles) */
     int n_cs, have_th;
+    char why[256];            /* why the last skipped point was skipped */
     char *err;
     size_t errlen;
 } finder;
@@ -110,6 +111,7 @@ static int evaluate(finder *f, double v, int track, double sr, double si, lce_st
     if (pt->ok) goto done;
 skip:
     r->n_skipped++;
+    snprintf(f->why, sizeof f->why, "%s = %.6g: %s", f->o->key, v, why);
     if (!r->note[0]) snprintf(r->note, sizeof r->note, "%s = %.6g: %s", f->o->key, v, why);
 done:
     if (r->n_path < LCE_STAB_MAXPATH) r->path[r->n_path++] = *pt;
@@ -118,7 +120,9 @@ done:
 
 /* Brent's zeroin on sigma in [a, b] (sigma of opposite signs at the ends; Numerical
  * Recipes' zbrent), the leading eigenvalue tracked (track = 1) from the one predicted
- * linearly in key between the current point and the other end of the bracket. */
+ * linearly in key between the current point and the other end of the bracket.
+ * LCE_ENEWTON when an iterate is not analysable (f->why): root and width are then the
+ * bracket reached (its better end, its width). */
 static int brent(finder *f, lce_stab_point pa, lce_stab_point pb, int track, lce_stab_point *root,
                  double *width)
 {
@@ -168,7 +172,11 @@ static int brent(finder *f, lce_stab_point pa, lce_stab_point pb, int track, lce
         const double si = pa.lead.im + w * (pc.lead.im - pa.lead.im);
         int rc = evaluate(f, b, track, sr, si, &pb);
         if (rc != LCE_OK) return rc;
-        if (!pb.ok) return LCE_ENEWTON;
+        if (!pb.ok) {   /* [pa, pc] still brackets the sign change */
+            *root = fabs(sigma_of(&pa.lead)) <= fabs(sigma_of(&pc.lead)) ? pa : pc;
+            *width = fabs(pc.key - pa.key);
+            return LCE_ENEWTON;
+        }
         fb = sigma_of(&pb.lead);
         if (fabs(fb) <= fabs(sigma_of(&best.lead))) best = pb;
     }
@@ -202,8 +210,15 @@ static int refine(finder *f, const lce_stab_point *ga, const lce_stab_point *gb)
         else root = full;
     }
     if (rc == LCE_ENEWTON) rc = brent(f, *ga, *gb, 0, &root, &width);
+    int refined = 1;
+    if (rc == LCE_ENEWTON) {   /* not analysable inside: the bracket is the answer */
+        refined = 0;
+        rc = LCE_OK;
+        if (!r->cross_note[0]) snprintf(r->cross_note, sizeof r->cross_note, "%s", f->why);
+    }
     if (rc != LCE_OK) return rc;
     if (r->n_cross >= LCE_STAB_MAXCROSS) return LCE_OK;
+    r->crit_refined[r->n_cross] = refined;
     r->crit[r->n_cross] = root.key;
     r->crit_freq[r->n_cross] = root.lead.im / (2.0 * 3.14159265358979323846);
     r->crit_width[r->n_cross] = width;
@@ -236,7 +251,7 @@ int lce_stab_find(const lce_params *p, const lce_stab_find_opts *o, lce_stab_fin
                  o->key, LCE_STAB_MAXPATH / 4);
         return LCE_EPARSE;
     }
-    finder f = {p, o, res, *p, NULL, 0, 0, err, errlen};
+    finder f = {p, o, res, *p, NULL, 0, 0, "", err, errlen};
     f.n_cs = (p->quad_s == 2 ? 2 : 1) * p->n_s;
     if (!(f.th = lce_calloc((size_t)f.n_cs, sizeof *f.th))) return LCE_ENOMEM;
     const int logx = o->lo > 0.0 && o->hi / o->lo >= 10.0, G = o->points;

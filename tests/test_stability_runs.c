@@ -242,6 +242,38 @@ static double threshold(const lce_params *p, double lo, double hi, int points, d
     return r.crit[0];
 }
 
+START_TEST(test_crossing_across_grazing)
+{
+    /* oscill_sustained at alpha = 1.26: between J = 9800 (unstable) and 10600 (stable) the
+     * equilibrium passes a section through grazing incidence, where no linearization
+     * applies (sigma jumps there): the crossing is reported as its bracket, not refined,
+     * with the reason, and --find goes on (it was an exit-3 failure) */
+    lce_params p;
+    load(&p, "oscill_sustained");
+    set(&p, "alpha=1.2617993877991494");
+    char err[1024];
+    lce_stab_find_opts o;
+    lce_stab_find_defaults(&o);
+    snprintf(o.key, sizeof o.key, "J");
+    o.lo = 9000.0;   /* grazing: skipped */
+    o.hi = 10600.0;
+    o.points = 3;
+    o.all = 1;
+    static lce_stab_find_result r;
+    ck_assert_msg(lce_stab_find(&p, &o, &r, err, sizeof err) == LCE_OK, "%s", err);
+    fprintf(stderr, "alpha = 1.26, J in [9000, 10600]: %d crossing(s), refined %d, J %.6g, width %.4g (%s)\n",
+            r.n_cross, r.n_cross ? r.crit_refined[0] : -1, r.crit[0], r.crit_width[0], r.cross_note);
+    ck_assert_int_eq(r.n_cross, 1);
+    ck_assert_int_eq(r.crit_refined[0], 0);
+    ck_assert_int_eq(r.crit_dir[0], -1);
+    ck_assert_double_le(r.crit_width[0], 800.0 + 1e-9);
+    ck_assert_double_ge(r.crit[0], 9800.0 - 1e-9);
+    ck_assert_double_le(r.crit[0], 10600.0 + 1e-9);
+    ck_assert_msg(strstr(r.cross_note, "grazes") != NULL, "%s", r.cross_note);
+    ck_assert_int_ge(r.n_skipped, 2);
+}
+END_TEST
+
 START_TEST(test_threshold_vs_runs)
 {
     /* the critical J (first crossing from 300) against seeded runs 1 % either side: the
@@ -313,6 +345,7 @@ Suite *stability_runs_suite(void)
     tcase_add_test(tc, test_steady_fallbacks);
     tcase_add_test(tc, test_growth_matches_sigma);
     tcase_add_test(tc, test_threshold_vs_runs);
+    tcase_add_test(tc, test_crossing_across_grazing);
     tcase_add_test(tc, test_grazing_one_sided);
     tcase_add_test(tc, test_threshold_converges);
     suite_add_tcase(s, tc);
