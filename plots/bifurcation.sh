@@ -11,7 +11,8 @@
 # force), so the script serves any sweep over J of a dynamic scene.  Writes
 # DIR/bifurcation.tsv, DIR/envelope_*.tsv and the figure OUT; prints a summary.
 # usage: plots/bifurcation.sh DIR [OUT] [BIN]  (DIR: the sweep's folder; OUT default
-#        plots/bifurcation.png)
+#        plots/bifurcation.png; FITREL=0.15 in the environment: the figure's fit, and a
+#        second beta printed, only over J < J_c (1 + FITREL))
 set -eu
 DIR=$1
 OUT=${2:-plots/bifurcation.png}
@@ -58,7 +59,7 @@ for d in "$DIR"/points/*/; do
 done
 sort -g -o "$DIR/bifurcation.sorted" "$DIR/bifurcation.tsv"
 echo "J_c (analysis) = $Jc W/m^2"
-awk -F'\t' '!/^#/ { printf "J %7.1f tip_angle0 %5.2f: A_final %.4f L, growth at the end %+.5f 1/s (sigma %+.5f)", $1, $2, $3 / 5e-3, $4, $5
+awk -F'\t' '!/^#/ { printf "J %7.1f tip_angle0 %6.3f: A_final %.5f L, growth at the end %+.5f 1/s (sigma %+.5f)", $1, $2, $3 / 5e-3, $4, $5
     if ($6 > 0) printf "; saturation p %.2f, A* %.4f L", $6, $8 / 5e-3
     printf "\n" }' "$DIR/bifurcation.sorted"
 # beta from the saturated points above J_c (growth at the end within 1e-3 1/s)
@@ -66,8 +67,18 @@ awk -F'\t' -v Jc=$Jc '!/^#/ && $1 > Jc && $4 < 1e-3 && $4 > -1e-3 && !seen[$1]++
     x = log($1 - Jc); y = log($3); n++; sx += x; sy += y; sxx += x * x; sxy += x * y }
   END { if (n >= 2) { b = (n * sxy - sx * sy) / (n * sxx - sx * sx); printf "amplitude ~ (J - J_c)^beta over %d saturated J: beta = %.3f\n", n, b } }' \
   "$DIR/bifurcation.sorted"
+FITMAX=1e300
+if [ -n "${FITREL:-}" ]; then
+  FITMAX=$(awk -v j=$Jc -v r=$FITREL 'BEGIN {printf "%.17g", j * (1 + r)}')
+  awk -F'\t' -v Jc=$Jc -v m=$FITMAX '!/^#/ && $1 > Jc && $1 < m && $4 < 1e-3 && $4 > -1e-3 && !seen[$1]++ {
+      x = log($1 - Jc); y = log($3); n++; sx += x; sy += y; sxx += x * x; sxy += x * y }
+    END { if (n >= 2) { b = (n * sxy - sx * sy) / (n * sxx - sx * sx); printf "near onset (J < %.6g): beta = %.3f over %d saturated J\n", m, b, n } }' \
+    "$DIR/bifurcation.sorted"
+fi
 awk -F'\t' '!/^#/ && $6 > 0 {n++; s += $6} END {if (n) printf "saturation exponent p over %d runs: mean %.2f (1/p = %.3f)\n", n, s / n, n / s}' \
   "$DIR/bifurcation.sorted"
 scene=$(awk -F'\t' '$1=="scene" {print $2; exit}' "$first/summary.tsv")
-gnuplot -e "dir='$DIR'; Jc=$Jc; out='$OUT'; scene='$scene'" plots/bifurcation.gp
+tend=$(awk -F'\t' '$1=="t_end" {print $2; exit}' "$first/summary.tsv")
+logx=$(echo "$range" | awk -F: '{print ($2 / $1 > 12) ? 1 : 0}')
+gnuplot -e "dir='$DIR'; Jc=$Jc; out='$OUT'; scene='$scene'; tend=$tend; fitmax=$FITMAX; logx=$logx" plots/bifurcation.gp
 echo "figure: $OUT"
