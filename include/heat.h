@@ -91,6 +91,9 @@ void lce_heat_state(lce_heat *ht, lce_state *st);
 /* The thermal curvature's expected n_z error on a free tip, in units of L (heat.c: a
  * measured model); 0 with effects = chemical. */
 double lce_heat_nz_tip_error(const lce_params *p, int n_z);
+/* Its scale: the quasi-steady thermal spontaneous curvature at n_c = 0 under J with
+ * insulated faces, kappa_th0 [1/m] (heat.c). */
+double lce_heat_kappa_th0(const lce_params *p);
 
 /* Warnings (lce_warn.h): n_z coarse for the thermal curvature; heat_model = lumped forced
  * where the two-scale bound fails. */

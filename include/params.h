@@ -66,6 +66,7 @@ typedef struct {
     int split_max;           /* split iterations before the step is retried smaller */
     lce_heat_model heat_model;
     lce_rod_solver rod_solver; /* auto: the closed form where it fits (rod.h); newton: never */
+    double tol;              /* accuracy target: n_s, n_z raised to meet it (split_tol.c); 0 = off */
     /* where each key was last set, for error messages: line_of[k] > 0 a line of `file`,
      * -1 the command line (--set), 0 the default.  Not a physical parameter. */
     char name[64];           /* scene name: the file's base name without ".scene" */

@@ -117,6 +117,9 @@ int lce_rod_set_shape(lce_rod *r, const double *x, const double *y, const double
  * (EXACT_CF and EXACT_CF4 need quasi-static clamped-free without gravity, EXACT_CF4
  * also nq = 2, NEWMARK inertia = on, STATIC inertia = off).  Call between steps. */
 int lce_rod_set_method(lce_rod *r, lce_rod_method m);
+/* The order along S of the method lce_rod_alloc would choose for p (4: the order-4
+ * closed form, 2: the others), without allocating. */
+int lce_rod_default_order(const lce_params *p);
 
 /* Accept the step: the computed state becomes the start of the next one. */
 void lce_rod_accept(lce_rod *r);

@@ -41,9 +41,25 @@ typedef struct lce_split lce_split;
  * by pointer: p must outlive the solver).  All memory of the run is taken here.  NULL on
  * failure, with the reason in *rc if rc is not NULL: LCE_ENOMEM (no memory; everything
  * taken so far is released) or LCE_EARG (p cannot be discretized: the mesh cannot put
- * nodes on the lit edges, or a stage refused its parameters).  *rc = LCE_OK on success. */
+ * nodes on the lit edges, or a stage refused its parameters).  *rc = LCE_OK on success.
+ * The solver runs on its own copy of p with the discretization lce_split_choose picks
+ * (lce_split_params). */
 lce_split *lce_split_alloc(const lce_params *p, int *rc);
+
+/* The discretization chosen from p->tol (split_tol.c): out = in with n_z and (quasi-static
+ * clamped-free, uniform mesh) n_s raised to what the variant needs, unless set on the
+ * command line (line_of < 0; then a warning into w, may be NULL, when coarse).  A line
+ * saying what was chosen and why into buf.  lce_split_alloc calls it on its own copy of
+ * p.  Allocates one photochemistry column, freed before it returns.  LCE_OK, or
+ * LCE_ENOMEM (buf is truncated to fit). */
+int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, char *buf, size_t len);
+/* The a-priori turning bound of a quasi-static clamped-free beam [rad] that n_s is chosen
+ * from (-1: no memory for its column), and the tip error model K_p Theta/n_s^p [L] of a method of order p. */
+double lce_split_turning(const lce_params *p);
+double lce_split_ns_error(int n_s, int order, double theta);
 void lce_split_free(lce_split *s);
+/* The parameters in force (the copy with the chosen discretization). */
+const lce_params *lce_split_params(const lce_split *s);
 
 /* One staggered step from the accepted state at lce_split_time(s) to that + dt (not
  * accepted yet).  restart = 1 right after a light switch or at t = 0.  LCE_OK, or a

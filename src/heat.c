@@ -326,7 +326,7 @@ int lce_heat_describe(const lce_heat *ht, char *buf, size_t len)
  * insulated faces (Bi << 1), kappa_th0 = 12 C_th/(k_a h^3) |int w H dz|, w = z^3/6 - h^2 z/8
  * (w' = 0 at the faces), H = zeta J e^{-(h/2 - z)/d}: 0.052 /m for bend, 0.29 /m at
  * h = 200 um.  A free tip moves by kappa L^2/2, so the n_z error is ~e kappa_th0 L/2 of L. */
-static double thermal_kappa0(const lce_params *p)
+double lce_heat_kappa_th0(const lce_params *p)
 {
     const int n = 64;                      /* Simpson: the integrand is smooth */
     const double h = p->h, dz = h / n;
@@ -343,7 +343,7 @@ double lce_heat_nz_tip_error(const lce_params *p, int n_z)
 {
     if (p->effects == LCE_FX_CHEMICAL) return 0.0;
     const double e = 0.83 * (1.0 + 0.15 * p->h / (p->d * n_z)) / ((double)n_z * n_z);
-    return e * thermal_kappa0(p) * 0.5 * p->L;
+    return e * lce_heat_kappa_th0(p) * 0.5 * p->L;
 }
 
 void lce_heat_warnings(const lce_heat *ht, lce_warnings *w)
@@ -358,7 +358,7 @@ void lce_heat_warnings(const lce_heat *ht, lce_warnings *w)
         while (need < 10000 && 2.0 * lce_heat_nz_tip_error(p, need) > 1e-4) need++;
         lce_warn_add(w, "n_z = %d is coarse for the thermal spontaneous curvature (up to %.2g 1/m): "
                         "it converges at second order, expect up to ~%.0e of it, ~%.0e L on a free "
-                        "tip; set n_z >= %d", p->n_z, thermal_kappa0(p),
+                        "tip; set n_z >= %d", p->n_z, lce_heat_kappa_th0(p),
                      0.83 * (1.0 + 0.15 * p->h / (p->d * p->n_z)) / ((double)p->n_z * p->n_z), et, need);
     }
     if (p->heat_model != LCE_HEAT_LUMPED) return;

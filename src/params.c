@@ -106,6 +106,7 @@ static const key_t_ KEYS[] = {
     I(split_max, 30, 1, 10000, "-", "staggered iterations before the step is retried smaller"),
     EN(heat_model, LCE_HEAT_AUTO, HEAT_WORDS, "heat stage: cn (Crank-Nicolson through the thickness), lumped (two-scale: exact mean, quasi-steady profile) or auto (two-scale where its lag is <= 1e-4, else CN)"),
     EN(rod_solver, LCE_RODSOLVE_AUTO, ROD_WORDS, "quasi-static rod: auto (the closed form where it is exact -- clamped-free, no gravity or tip load, so f = 0 by statics -- else Newton) or newton (Newton on the linear-theta element everywhere: the benchmark's full model; with quad_s = 2 it takes the two sections' mean)"),
+    D(tol, 1e-4, 0, 1, 0, "-", "accuracy target of the discretization, a free tip's position in units of L: n_z is raised to the layers the optical thickness h/d asks for, and quasi-static clamped-free n_s to what the rod method's order asks for under the variant's turning (light, gravity, tip loads), where the scene file's value is coarser (summary.tsv: discretization_chosen); a key set on the command line is taken as it is; 0 = off"),
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 

@@ -334,6 +334,17 @@ static lce_rod_method default_method(const lce_rod *r)
     return LCE_ROD_STATIC;
 }
 
+int lce_rod_default_order(const lce_params *p)
+{
+    /* method_fits for the order-4 closed form: quasi-static, two Gauss sections, no
+     * force at the free end (clamped-free, no gravity, no tip load), rod_solver = auto;
+     * else Newton's 2 */
+    return !p->inertia && p->quad_s == 2 && p->bc == LCE_BC_CLAMPED_FREE && p->gravity == 0.0 &&
+                   p->tip_force_x == 0.0 && p->tip_force_y == 0.0 && p->rod_solver != LCE_RODSOLVE_NEWTON
+               ? 4
+               : 2;
+}
+
 int lce_rod_set_method(lce_rod *r, lce_rod_method m)
 {
     rod_priv *P = r->priv;

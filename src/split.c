@@ -119,8 +119,12 @@ lce_split *lce_split_alloc(const lce_params *p, int *rc)
     if (rc) *rc = why;
     lce_split *s = lce_calloc(1, sizeof *s);
     if (!s) return NULL;
-    s->p = p;
     lce_warn_init(&s->warn);
+    if (lce_split_choose(p, &s->pc, &s->warn, s->chosen, sizeof s->chosen) != LCE_OK) {
+        lce_free(s);
+        return NULL;
+    }
+    s->p = p = &s->pc;
     lce_params_warnings(p, &s->warn);
     const int n = s->n_s = p->n_s;
     s->n_z = p->n_z;
@@ -627,6 +631,7 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
     put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"
                                : p->effects == LCE_FX_CHEMICAL ? "chemical" : "thermal");
+    put(buf, len, &o, "discretization_chosen\ttol = %g: %s\n", p->tol, s->chosen);
     put(buf, len, &o, "cross_sections\t%d (%d per element + 1 probe)\n", s->n_all, s->nq);
     put(buf, len, &o, "probe_element\t%d\n", s->probe_e);
     put(buf, len, &o, "h_first_element\t%.17g\n", s->S[1] - s->S[0]);
@@ -690,6 +695,8 @@ void lce_split_failure(const lce_split *s, const char **stage, double *t, double
 }
 
 const lce_warnings *lce_split_warnings(const lce_split *s) { return &s->warn; }
+
+const lce_params *lce_split_params(const lce_split *s) { return s->p; }
 
 #define TURN_MAX 0.5   /* rad an element may turn by: above it Newton and the light's angle
                         * per element are coarse (oscill at C_ch = 0.1 failed at 1.7 rad on 16

@@ -26,7 +26,9 @@ typedef struct {
 } split_ctl;
 
 struct lce_split {
-    const lce_params *p;
+    const lce_params *p;      /* = &pc */
+    lce_params pc;            /* the caller's parameters with the chosen discretization */
+    char chosen[320];         /* what lce_split_choose chose and why */
     int n_s, n_z;
     int nq;                   /* cross-sections per element: 1 midpoint, 2 Gauss points */
     int n_cs;                 /* nq * n_s cross-sections feeding the rod */

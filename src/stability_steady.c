@@ -214,7 +214,10 @@ static int march(lce_stab *st, double *th, double *t_marched)
     const lce_params *p = st->p;
     const int ncs = st->n_cs;
     int rc = LCE_OK;
-    lce_split *sp = lce_split_alloc(p, &rc);
+    /* on the analysis' own discretization (the arrays here are sized by it): tol off */
+    lce_params q = *p;
+    q.tol = 0.0;
+    lce_split *sp = lce_split_alloc(&q, &rc);
     if (!sp) return rc;
     /* long enough for the slowest decay the scene names (tau, 1/c), never beyond
      * MARCH_MAX seconds or MARCH_STEPS steps */

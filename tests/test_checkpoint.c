@@ -102,12 +102,13 @@ START_TEST(round_trip_and_next_steps)
         ck_assert_int_eq(m->ntab, 1);
         ck_assert_int_eq(m->tab_bytes[0], 1234);
         ck_assert_str_eq(m->scene, RT[k].scene);
-        /* the parameters come back as they were */
+        /* the parameters come back as they were in force (the discretization chosen
+         * from tol: bend with gravity runs on more elements than the scene file says) */
         lce_params q;
         lce_params_defaults(&q);
         ck_assert_msg(lce_params_read_buffer(&q, "ckpt", lce_ckpt_params(c), strlen(lce_ckpt_params(c)), err,
                                              sizeof err) == LCE_OK, "%s", err);
-        ck_assert(memcmp(&p, &q, offsetof(lce_params, name)) == 0);
+        ck_assert(memcmp(lce_split_params(a), &q, offsetof(lce_params, name)) == 0);
         lce_state st;
         lce_split_state(b, &st);
         ck_assert_msg(lce_ckpt_restore(c, &st, err, sizeof err) == LCE_OK, "%s", err);
