@@ -23,7 +23,7 @@
 
 /* Measured (bend, n_z = 32, dt = 0.0125 so the n_s error dominates, against the full
  * model; docs/accuracy.md): e n_s^2 / Theta for Newton (gravity = 9.81: 0.039 at
- * Theta = 1.47 rad), e n_s^4 / Theta for the order-4 closed form (n_s = 2, 3, 4: 2.6e-3,
+ * Theta = 1.52 rad), e n_s^4 / Theta for the order-4 closed form (n_s = 2, 3, 4: 2.6e-3,
  * 2.7e-3, 2.8e-3 at Theta = 1.2 rad; order 3.9). */
 #define K2 0.027
 #define K4 0.0023

@@ -232,6 +232,81 @@ START_TEST(nz_warnings_tell_the_truth)
 }
 END_TEST
 
+/* A variant against the full model, the discretization chosen from tol (the scene file's
+ * n_s = 6, n_z = 6 are floors): the tip error over the 30 s, and the same variant with
+ * tol = 0 (the scene file's discretization as it is), which missed the target. */
+static void variant(const char *kv, int ns_want, int nz_want, double measured, double before)
+{
+    const char *const var[] = {kv, NULL};
+    const char *full[16];
+    int k = 0;
+    for (; FULL[k]; k++) full[k] = FULL[k];
+    full[k++] = kv;
+    full[k] = NULL;
+    lce_split *s = NULL;
+    run_hist("bend", var, &HA, &s);
+    const lce_params *q = lce_split_params(s);
+    const int ns = q->n_s, nz = q->n_z;
+    lce_split_free(s);
+    run_hist("bend", full, &HB, NULL);
+    double e = tip_diff(&HA, &HB, 5e-3, NULL);
+    const char *const off[] = {kv, "tol=0", NULL};
+    run_hist("bend", off, &HA, NULL);
+    double e0 = tip_diff(&HA, &HB, 5e-3, NULL);
+    fprintf(stderr, "bend %s: n_s %d, n_z %d chosen from tol = 1e-4: tip %.3e L against the full model "
+            "(tol = 0, the scene file's 6 and 6: %.3e L)\n", kv, ns, nz, e, e0);
+    ck_assert_int_eq(ns, ns_want);
+    ck_assert_int_eq(nz, nz_want);
+    ck_assert_double_le(e, fmin(2.0 * measured, 1e-4));
+    ck_assert_double_ge(e0, 0.5 * before);
+}
+
+START_TEST(gravity_refines_the_newton_fallback)
+{
+    /* gravity: Newton (2nd order) replaces the order-4 closed form; n_s from its order and
+     * the turning bound (1.52 rad): 29 elements.  Measured 4.6e-5 L (6 elements: 1.1e-3). */
+    variant("gravity=9.81", 29, 6, 4.6e-5, 1.1e-3);
+}
+END_TEST
+
+START_TEST(thick_beams_get_the_layers_of_their_optical_thickness)
+{
+    /* h/d = 6.25 and 25: n_z 10 and 22 from the bleaching front's error model.  Measured
+     * 1.5e-5 and 5.1e-6 L (at the scene's n_z = 6: 3.2e-4 and 1.3e-3 L). */
+    variant("h=50e-6", 6, 10, 1.5e-5, 3.2e-4);
+    variant("h=200e-6", 6, 22, 5.1e-6, 1.3e-3);
+}
+END_TEST
+
+START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
+{
+    /* n_s set on the command line is taken as it is; the warning quotes the error model
+     * K2 Theta/n_s^2 (1.1e-3 L at 6 elements) and names the n_s that meets tol.  Against
+     * the full model: said within a factor 2 of the measured error. */
+    const char *const var[] = {"gravity=9.81", "n_s=6", NULL};
+    lce_split *s = NULL;
+    run_hist("bend", var, &HA, &s);
+    const lce_warnings *w = lce_split_warnings(s);
+    int warned = 0;
+    for (int i = 0; i < w->n; i++) warned |= strstr(w->msg[i], "n_s = 6 is coarse") && strstr(w->msg[i], "n_s >= 29");
+    ck_assert_int_eq(lce_split_params(s)->n_s, 6);
+    const double th = lce_split_turning(lce_split_params(s)), said = lce_split_ns_error(6, 2, th);
+    lce_split_free(s);
+    ck_assert_msg(warned, "no n_s warning");
+    const char *full[16];
+    int k = 0;
+    for (; FULL[k]; k++) full[k] = FULL[k];
+    full[k++] = "gravity=9.81";
+    full[k] = NULL;
+    run_hist("bend", full, &HB, NULL);
+    double e = tip_diff(&HA, &HB, 5e-3, NULL);
+    fprintf(stderr, "bend gravity=9.81 n_s=6 (set): warned, said %.3e L (turning %.3f rad), measured %.3e L\n",
+            said, th, e);
+    ck_assert_double_le(e, 2.0 * said);
+    ck_assert_double_ge(e, 0.5 * said);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("accuracy");
@@ -242,6 +317,9 @@ int main(void)
     tcase_add_test(tc, heat_choice_follows_the_physics_not_the_dt_setting);
     tcase_add_test(tc, no_heat_stage_with_chemical_effects_drops_nothing);
     tcase_add_test(tc, nz_warnings_tell_the_truth);
+    tcase_add_test(tc, gravity_refines_the_newton_fallback);
+    tcase_add_test(tc, thick_beams_get_the_layers_of_their_optical_thickness);
+    tcase_add_test(tc, a_coarse_n_s_set_on_the_command_line_is_said);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
