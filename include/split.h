@@ -28,6 +28,7 @@ typedef struct {
     long rejected_error, rejected_solver;  /* by the error test / by a failed stage */
     int split_iters_max;                   /* most split iterations of one step */
     double dt_min_used, dt_max_used;       /* over accepted steps [s] */
+    double dt3_sum;                        /* sum of dt^3 over accepted steps [s^3] */
     double wall_s;                         /* time loop only, output excluded [s] */
     double t_photo, t_heat, t_rod, t_out;  /* time per stage [s] */
     long shaded_steps;                     /* shadow = on: accepted states with a shadow */
@@ -117,7 +118,8 @@ int lce_split_advice(const lce_split *s, char *buf, size_t len);
 /* The angles of the accepted state at the cross-sections [rad]: the rod's n_cs sections,
  * then the probe (*n = n_cs + 1).  Valid until the next step. */
 const double *lce_split_section_theta(const lce_split *s, int *n);
-/* Warnings about the settings, collected at alloc (lce_warn.h). */
+/* Warnings about the settings, collected at alloc (lce_warn.h), and at the end of a
+ * complete dynamic run one on the period error of the steps taken (split_window.c). */
 const lce_warnings *lce_split_warnings(const lce_split *s);
 
 /* ---- the oscillation metrics of a dynamic run (split_window.c) -------------------------

@@ -325,9 +325,11 @@ int run_split(int argc, char **argv, lce_split *s, const lce_params *p, const ch
     }
     const lce_warnings *w = lce_split_warnings(s);
     for (int i = 0; i < w->n; i++) msg("warning: %s", w->msg[i]);
+    const int n_warned = w->n;
     int tty = isatty(STDERR_FILENO);
     rc = lce_split_run(s, out, &g_stop, tty ? progress : NULL, NULL);
     if (tty) fputs("\r\033[K", stderr);
+    for (int i = n_warned; i < w->n; i++) msg("warning: %s", w->msg[i]);   /* from the steps taken */
 
     static char summary[65536];
     int n = provenance(summary, sizeof summary, argc, argv, p, lce_out_run_id(out), start);

@@ -310,6 +310,7 @@ void lce_split_accept(lce_split *s, double dt)
     s->st.steps++;
     if (dt < s->st.dt_min_used) s->st.dt_min_used = dt;
     if (dt > s->st.dt_max_used) s->st.dt_max_used = dt;
+    s->st.dt3_sum += dt * dt * dt;
 }
 
 /* ---- error estimate (adapt = on) ---------------------------------------------- */

@@ -42,6 +42,7 @@ void lce_split_state(lce_split *s, lce_state *st)
     LCE_STATE_I(st, "split.split_iters_max", &s->st.split_iters_max, 1);
     LCE_STATE_D(st, "split.dt_min_used", &s->st.dt_min_used, 1);
     LCE_STATE_D(st, "split.dt_max_used", &s->st.dt_max_used, 1);
+    LCE_STATE_D(st, "split.dt3_sum", &s->st.dt3_sum, 1);
     LCE_STATE_D(st, "split.wall_s", &s->st.wall_s, 1);
     LCE_STATE_L(st, "split.shaded_steps", &s->st.shaded_steps, 1);
     LCE_STATE_D(st, "split.shaded_max", &s->st.shaded_max, 1);

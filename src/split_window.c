@@ -17,6 +17,8 @@
  * with every row: a constant envelope is free vibration when the light's net work per
  * cycle is below free_tol of the cycle's kinetic energy peak, else a limit cycle.
  */
+#include <math.h>
+
 #include "split_impl.h"
 
 #include <math.h>
@@ -65,9 +67,32 @@ void lce_split_window_record(lce_split *s)
     lce_osc_rec_push(s->win, s->t, r->y[s->n_s], r->E_kin, r->W_light, r->W_diss, r->W_num);
 }
 
+/* The period error of the steps taken, said where it misses the dynamic scenes' frequency
+ * target (1e-3, with a factor 2): the trapezoid-family steps (Newmark, generalized-alpha)
+ * lengthen a period by (w dt)^2/12, so the run's mean is w^2 sum(dt^3)/(12 t), for the
+ * first bending mode w (Rayleigh: w^2 = 3 EI/(L^3 (0.2357 rho A L + m_tip)), 1.5 % above
+ * the exact clamped-free 3.516^2 EI/(rho A L^4); clamped-clamped 22.37).  Over the run
+ * the phase drifts by w t times it. */
+static void period_warning(lce_split *s)
+{
+    const lce_params *p = s->p;
+    const double A = p->w * p->h, EI = p->E * p->w * p->h * p->h * p->h / 12.0, L = p->L;
+    const double w1 = p->bc == LCE_BC_CLAMPED_CLAMPED
+                          ? 22.37 * sqrt(EI / (p->rho * A)) / (L * L)
+                          : sqrt(3.0 * EI / (L * L * L * (0.2357 * p->rho * A * L + p->tip_mass)));
+    if (!(s->t > 0.0) || !(w1 > 0.0)) return;
+    const double per = w1 * w1 * s->st.dt3_sum / (12.0 * s->t), dt_ok = sqrt(12.0 * 5e-4) / w1;
+    if (per > 5e-4)
+        lce_warn_add(&s->warn, "inertia = on: the steps taken (up to %.3g s) lengthen the first bending "
+                               "mode's period (%.4g Hz) by ~%.1e on average, its phase drifts by ~%.2g rad "
+                               "over the run (frequency target 1e-3); set adapt = off and dt <= %.2g s",
+                     s->st.dt_max_used, w1 / 6.283185307179586, per, w1 * s->t * per, 0.5 * dt_ok);
+}
+
 void lce_split_window_finish(lce_split *s)
 {
     if (!s->win) return;
+    period_warning(s);
     lce_osc_opts o;
     lce_osc_defaults(&o, s->p->L);
     /* the model's physical dissipation (used only without the ledger) */

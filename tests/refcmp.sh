@@ -27,7 +27,9 @@
 #     sat = relative error of the last stress, t95 = error of the time the stress first
 #     reaches 95 % of its last value [s];
 #   oscill (inertia = on): freq, amp = relative errors of the tip-y frequency (upward zero
-#     crossings in the second half) and of the half peak-to-peak over the last 1 s of t;
+#     crossings in the second half) and of the half peak-to-peak over the last 1 s of t
+#     (both need history rows that resolve the period: dt_out well below it), and tip as
+#     for bend;
 #   every scene: for each history column, the largest difference, absolute and relative
 #     to the largest |value| of the reference column (`cols`, not with -q).
 set -eu
@@ -134,6 +136,9 @@ errors() {
     } else {
       f = crossing_freq(y, n); fr = crossing_freq(yr, n)
       printf "freq %.3e amp %.3e", (fr ? abs(f - fr) / fr : 1), abs(amp(y, n) - amp(yr, n)) / amp(yr, n)
+      m = 0; tm = 0
+      for (i = 1; i <= n; i++) { d = sqrt((x[i] - xr[i]) ^ 2 + (y[i] - yr[i]) ^ 2) / L; if (d > m) { m = d; tm = t[i] } }
+      printf " tip %.3e at_t %g", m, tm
     }
     printf "\n"
     for (i = 2; i <= nc; i++)

@@ -264,8 +264,9 @@ static void variant(const char *kv, int ns_want, int nz_want, double measured, d
 START_TEST(gravity_refines_the_newton_fallback)
 {
     /* gravity: Newton (2nd order) replaces the order-4 closed form; n_s from its order and
-     * the turning bound (1.52 rad): 29 elements.  Measured 4.6e-5 L (6 elements: 1.1e-3). */
-    variant("gravity=9.81", 29, 6, 4.6e-5, 1.1e-3);
+     * the turning bound (1.52 rad): 29 elements, one cross-section each (quad_s 2 -> 1).
+     * Measured 3.9e-5 L (6 elements, two sections: 1.1e-3). */
+    variant("gravity=9.81", 29, 6, 3.9e-5, 1.1e-3);
 }
 END_TEST
 
@@ -281,8 +282,9 @@ END_TEST
 START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
 {
     /* n_s set on the command line is taken as it is; the warning quotes the error model
-     * K2 Theta/n_s^2 (1.1e-3 L at 6 elements) and names the n_s that meets tol.  Against
-     * the full model: said within a factor 2 of the measured error. */
+     * K2 Theta/n_s^2 (1.14e-3 L at 6 elements) and names the n_s that meets tol.  Against
+     * the full model (quad_s 2 -> 1 still, not set): measured 9.5e-4 L, within a factor 2
+     * of what is said. */
     const char *const var[] = {"gravity=9.81", "n_s=6", NULL};
     lce_split *s = NULL;
     run_hist("bend", var, &HA, &s);
