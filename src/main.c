@@ -232,12 +232,17 @@ int provenance(char *buf, size_t len, int argc, char **argv, const lce_params *p
 static int cmd_params(const lce_params *p)
 {
     static char text[16384];
+    static lce_params q;
+    char chosen[512];
     lce_warnings w;
     lce_warn_init(&w);
     lce_params_warnings(p, &w);
+    /* what a run would take from tol (split_tol.c), as a comment: the keys stay as read */
+    if (lce_split_choose(p, &q, &w, chosen, sizeof chosen) != LCE_OK) snprintf(chosen, sizeof chosen, "?");
     for (int i = 0; i < w.n; i++) msg("warning: %s", w.msg[i]);
     if (lce_params_write(p, text, sizeof text) < 0) { msg("params: buffer too small"); return EXIT_IO; }
     fputs(text, stdout);
+    printf("# discretization a run takes (tol = %g): %s\n", p->tol, chosen);
     return ferror(stdout) || fflush(stdout) ? EXIT_IO : 0;
 }
 
