@@ -67,12 +67,17 @@ void lce_split_window_record(lce_split *s)
     lce_osc_rec_push(s->win, s->t, r->y[s->n_s], r->E_kin, r->W_light, r->W_diss, r->W_num);
 }
 
-/* The period error of the steps taken, said where it misses the dynamic scenes' frequency
- * target (1e-3, with a factor 2): the trapezoid-family steps (Newmark, generalized-alpha)
- * lengthen a period by (w dt)^2/12, so the run's mean is w^2 sum(dt^3)/(12 t), for the
- * first bending mode w (Rayleigh: w^2 = 3 EI/(L^3 (0.2357 rho A L + m_tip)), 1.5 % above
- * the exact clamped-free 3.516^2 EI/(rho A L^4); clamped-clamped 22.37).  Over the run
- * the phase drifts by w t times it. */
+/* The period error of the steps taken and of the elements, said where it misses the
+ * dynamic scenes' frequency target (1e-3, with a factor 2).  Time: the trapezoid-family
+ * steps (Newmark, generalized-alpha) lengthen a period by (w dt)^2/12, so the run's mean
+ * is w^2 sum(dt^3)/(12 t), for the first bending mode w (Rayleigh: w^2 = 3 EI/(L^3 (0.2357
+ * rho A L + m_tip)), 1.5 % above the exact clamped-free 3.516^2 EI/(rho A L^4);
+ * clamped-clamped 22.37).  Space (uniform mesh): the linear elements' first mode is
+ * 0.117/n_s^2 too high (bend in the dark, lcebeam stability: 18.7143, 18.6687, 18.6570 Hz
+ * at n_s = 6, 12, 24 against 18.6533 at 96; second order).  Over the run the phase drifts
+ * by w t times the sum. */
+#define PERIOD_MAX 5e-4
+#define SPACE_C 0.117
 static void period_warning(lce_split *s)
 {
     const lce_params *p = s->p;
@@ -81,12 +86,20 @@ static void period_warning(lce_split *s)
                           ? 22.37 * sqrt(EI / (p->rho * A)) / (L * L)
                           : sqrt(3.0 * EI / (L * L * L * (0.2357 * p->rho * A * L + p->tip_mass)));
     if (!(s->t > 0.0) || !(w1 > 0.0)) return;
-    const double per = w1 * w1 * s->st.dt3_sum / (12.0 * s->t), dt_ok = sqrt(12.0 * 5e-4) / w1;
-    if (per > 5e-4)
-        lce_warn_add(&s->warn, "inertia = on: the steps taken (up to %.3g s) lengthen the first bending "
-                               "mode's period (%.4g Hz) by ~%.1e on average, its phase drifts by ~%.2g rad "
-                               "over the run (frequency target 1e-3); set adapt = off and dt <= %.2g s",
-                     s->st.dt_max_used, w1 / 6.283185307179586, per, w1 * s->t * per, 0.5 * dt_ok);
+    const double pt = w1 * w1 * s->st.dt3_sum / (12.0 * s->t);
+    const double ps = p->mesh_grade == 1.0 ? SPACE_C / ((double)s->n_s * s->n_s) : 0.0;
+    if (pt + ps <= PERIOD_MAX) return;
+    /* each part to a quarter of the bound */
+    const double dt_ok = sqrt(12.0 * 0.25 * PERIOD_MAX) / w1;
+    const int ns_ok = (int)ceil(sqrt(SPACE_C / (0.25 * PERIOD_MAX)));
+    char ns_txt[64] = "";
+    if (ps > 0.25 * PERIOD_MAX) snprintf(ns_txt, sizeof ns_txt, " and n_s >= %d", ns_ok);
+    lce_warn_add(&s->warn, "inertia = on: the steps taken (up to %.3g s) lengthen the first bending mode's "
+                           "period (%.4g Hz) by ~%.1e on average, the %d elements by ~%.1e: its phase "
+                           "drifts by ~%.2g rad over the run (frequency target 1e-3); set adapt = off, "
+                           "dt <= %.2g s%s",
+                 s->st.dt_max_used, w1 / 6.283185307179586, pt, s->n_s, ps, w1 * s->t * (pt + ps), dt_ok,
+                 ns_txt);
 }
 
 void lce_split_window_finish(lce_split *s)

@@ -309,6 +309,37 @@ START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
 }
 END_TEST
 
+static int warned_period(const char *scene, const char *const *sets)
+{
+    lce_split *s = NULL;
+    run_hist(scene, sets, &HA, &s);
+    const lce_warnings *w = lce_split_warnings(s);
+    int hit = 0;
+    for (int i = 0; i < w->n; i++)
+        if (strstr(w->msg[i], "lengthen the first bending mode's period")) {
+            hit = 1;
+            fprintf(stderr, "%s: %s\n", scene, w->msg[i]);
+        }
+    lce_split_free(s);
+    return hit;
+}
+
+START_TEST(dynamics_that_miss_the_frequency_target_say_so)
+{
+    /* bend with inertia = on: an undamped vibration (amplitude 4.3e-3 L, 18.7 Hz) whose
+     * tip cannot be held within 1e-4 L over 30 s at any affordable cost (the phase within
+     * 0.023 rad over 560 periods: dt ~7e-5 s and n_s ~100; the full-model reference itself,
+     * dt 1.25e-4 s and n_s 96, is 2.5e-4 L from its half); measured 7.7e-3 L at the scene's
+     * adaptive steps and 6 elements.  It must say so, naming dt and n_s; oscill at its
+     * defaults (fixed 5e-4 s steps, graded mesh: frequency 1.7e-4 against the full model)
+     * must not. */
+    const char *const bi[] = {"inertia=on", "t_end=1", NULL};
+    const char *const os[] = {"t_end=1", NULL};
+    ck_assert_int_eq(warned_period("bend", bi), 1);
+    ck_assert_int_eq(warned_period("oscill", os), 0);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("accuracy");
@@ -322,6 +353,7 @@ int main(void)
     tcase_add_test(tc, gravity_refines_the_newton_fallback);
     tcase_add_test(tc, thick_beams_get_the_layers_of_their_optical_thickness);
     tcase_add_test(tc, a_coarse_n_s_set_on_the_command_line_is_said);
+    tcase_add_test(tc, dynamics_that_miss_the_frequency_target_say_so);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
