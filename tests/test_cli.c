@@ -385,7 +385,8 @@ END_TEST
 /* ---------------------------------------------------------------- keys, warnings, version */
 
 /* `keys` lists every key `params` prints, each with a unit; `keys --markdown` is the
- * committed docs/keys.md, byte for byte (regenerate with `make docs`). */
+ * committed docs/keys.md, byte for byte (regenerate with `make docs`).  params' comment lines
+ * (the discretization a run takes from tol) are no keys. */
 START_TEST(test_keys_cover_params)
 {
     result pr = run((const char *[]){"params", "data/oscill.scene", NULL});
@@ -394,6 +395,11 @@ START_TEST(test_keys_cover_params)
     ck_assert_msg(kr.status == 0 && kr.nerr == 0, "keys: exit %d: %s", kr.status, kr.err);
     int nkeys = 0;
     for (char *line = pr.out; *line; nkeys++) {
+        if (line[0] == '#') {   /* a comment (the discretization chosen from tol) */
+            line = strchr(line, '\n') + 1;
+            nkeys--;
+            continue;
+        }
         char *eq = strstr(line, " = "), *nl = strchr(line, '\n');
         ck_assert_ptr_nonnull(eq);
         ck_assert_ptr_nonnull(nl);
