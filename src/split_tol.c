@@ -11,8 +11,8 @@
  * of L (tests/refcmp.sh; docs/accuracy.md), taken with a factor 2 to spare.
  * A value the scene file (or the table) gives is a floor, raised where the variant needs
  * more; a value set on the command line is taken as it is (then a warning if coarse).
- * Where Newton replaces the order-4 closed form, quad_s 2 -> 1 (unless set on the
- * command line): the same order at half the cross-sections. */
+ * Where Newton replaces the order-4 closed form and n_s is raised, quad_s 2 -> 1 too
+ * (unless set on the command line): the same order at half the cross-sections. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -148,13 +148,6 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
              in->inertia ? "dynamics" : in->bc != LCE_BC_CLAMPED_FREE ? "clamped-clamped" : "graded mesh");
     } else {
         const int order = lce_rod_default_order(out);
-        /* Newton is order 2 with one cross-section per element as with two: one halves the
-         * stages' work (bend with gravity, 4.5e-5 L: 257 M instructions at n_s = 27 with
-         * one, 334 M at 29 with two) */
-        if (order == 2 && in->quad_s == 2 && !on_command_line(in, "quad_s")) {
-            out->quad_s = 1;
-            note(buf, len, &o, "; quad_s 2 -> 1 (Newton: order 2 either way)");
-        }
         const double th = lce_split_turning(out);
         if (th < 0.0) return LCE_ENOMEM;
         int nsn = ns_needed(th, order, in->tol);
@@ -169,6 +162,14 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
         } else {
             out->n_s = nsn;
             note(buf, len, &o, "; n_s %d -> %d (%s)", in->n_s, nsn, why);
+            /* Newton is order 2 with one cross-section per element as with two: one halves
+             * the stages' work (bend with gravity, 4.5e-5 L: 257 M instructions at n_s = 27
+             * with one, 334 M at 29 with two).  Only together with n_s: a run whose n_s is
+             * fixed on the command line keeps its sections too. */
+            if (order == 2 && in->quad_s == 2 && !on_command_line(in, "quad_s")) {
+                out->quad_s = 1;
+                note(buf, len, &o, "; quad_s 2 -> 1 (Newton: order 2 either way)");
+            }
         }
     }
     return LCE_OK;

@@ -283,8 +283,8 @@ START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
 {
     /* n_s set on the command line is taken as it is; the warning quotes the error model
      * K2 Theta/n_s^2 (1.14e-3 L at 6 elements) and names the n_s that meets tol.  Against
-     * the full model (quad_s 2 -> 1 still, not set): measured 9.5e-4 L, within a factor 2
-     * of what is said. */
+     * the full model (the scene's two sections kept with n_s): measured 1.10e-3 L, within
+     * a factor 2 of what is said. */
     const char *const var[] = {"gravity=9.81", "n_s=6", NULL};
     lce_split *s = NULL;
     run_hist("bend", var, &HA, &s);
