@@ -1,15 +1,16 @@
 /* output_fmt.c -- "%.17g" of a double without printf (output.h, lce_fmt_g17).
  *
  * The tables' rows are printed with %.17g (every value round-trips); glibc's printf spends
- * ~3.4k instructions on one value (multi-precision digit generation), a third of a step of
- * oscill.  Here the 17 significant digits are computed exactly in 128-bit integers:
- * |v| = m 2^e (m < 2^53), D = |v| 10^k = m 5^k 2^(e+k) for the k that puts D in
- * [1e16, 1e17), rounded to nearest, ties to even (printf's rounding in the default
- * mode), then laid out as %g does (exponent X < -4 or X >= 17: d.ddde+XX, else fixed;
- * trailing zeros and a bare point removed).  m 5^k fits 128 bits for k <= 32, i.e.
- * |v| >= ~1e-16; zero, non-finite values, |v| >= 1e16 and |v| < 1e-16 go to snprintf.
- * The result is byte-identical to snprintf(buf, 25, "%.17g", v) (test_output checks it on
- * random bit patterns, decimal boundaries and exact ties). */
+ * ~3.4k instructions on one value (multi-precision digit generation): 7 % of the oscill
+ * scene's instructions went to its history rows.  Here the 17 significant digits are
+ * computed exactly in 128-bit integers: |v| = m 2^e (m < 2^53), D = |v| 10^k =
+ * m 5^k 2^(e+k) for the k that puts D in [1e16, 1e17), rounded to nearest, ties to even
+ * (printf's rounding in the default mode), then laid out as %g does (exponent X < -4 or
+ * X >= 17: d.ddde+XX, else fixed; trailing zeros and a bare point removed).  m 5^k fits
+ * 128 bits for k <= 32, i.e. |v| >= ~1e-16; zero is "0" or "-0"; non-finite values,
+ * |v| >= 1e16 and |v| < 1e-16 go to snprintf.  The result is byte-identical to
+ * snprintf(buf, 25, "%.17g", v) (test_output checks it on random bit patterns, decimal
+ * boundaries and exact ties). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -47,6 +48,13 @@ static uint64_t scaled(uint64_t m, int e, int k, uint64_t *fl)
 int lce_fmt_g17(char *buf, double v)
 {
     const double a = fabs(v);
+    if (a == 0.0) {   /* "0", "-0" */
+        char *b = buf;
+        if (signbit(v)) *b++ = '-';
+        *b++ = '0';
+        *b = '\0';
+        return (int)(b - buf);
+    }
     if (!(a >= 1e-16 && a < 1e16)) return snprintf(buf, 25, "%.17g", v);
     int e2;
     const double f = frexp(a, &e2);
