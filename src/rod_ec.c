@@ -92,7 +92,7 @@ static void ec_mass_rows(const rod_priv *P, const double *u, double dt, double *
     /* translational mass: lumped m_i minus the coupling moved off-diagonal, MASS_MIX
      * times the consistent linear-element mass dS/6 [[2, 1], [1, 2]] (constant, SPD) */
     for (int e = 0; e < P->n; e++) {
-        const double mo = MASS_MIX * P->ds[e] / 6.0;
+        const double mo = rod_mass_off(P, e);
         for (int d = 0; d < 2; d++) {
             const int a = 5 * e + d, b = a + 5, ja = 3 * e + d, jb = ja + 3;
             const double qa = u[a] - u0[a], qb = u[b] - u0[b];

@@ -142,7 +142,7 @@ void rod_kinematics(rod_priv *P, double dt, const double *lam)
             if (d < 2 && P->c != 0.0) wc += P->m[i] * (g->cv * dq + P->dkv[j]) / dt * dq;
         }
     for (int e = 0; P->c != 0.0 && e < P->n; e++) {
-        const double mo = MASS_MIX * P->ds[e] / 6.0;
+        const double mo = rod_mass_off(P, e);
         for (int d = 0; d < 2; d++) {   /* off-diagonal part of the consistent mass */
             const int a = 5 * e + d, b = a + 5, ja = 3 * e + d, jb = ja + 3;
             const double qa = u[a] - u0[a], qb = u[b] - u0[b];

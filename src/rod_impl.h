@@ -163,6 +163,9 @@ typedef struct {
     double caa[2], cbb[2], cab[2];
 } chord;
 
+/* The off-diagonal coefficient of element e's consistent linear-element mass, per unit
+ * rho A: MASS_MIX dS/6 of [[2, 1], [1, 2]] (the time steps and the linearization share it). */
+static inline double rod_mass_off(const rod_priv *P, int e) { return MASS_MIX * P->ds[e] / 6.0; }
 static inline double dot2(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1]; }
 static inline void rot90(const double *a, double *b) { b[0] = -a[1]; b[1] = a[0]; }
 

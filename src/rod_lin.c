@@ -27,7 +27,7 @@ static void mass_damping(const rod_priv *P, double *M, double *C)
             if (C) C[row + (size_t)N * row] = d < 2 ? P->c * P->m[i] : 0.0;
         }
     for (int e = 0; e < P->n; e++) {
-        const double mo = MASS_MIX * P->ds[e] / 6.0;
+        const double mo = rod_mass_off(P, e);
         for (int d = 0; d < 2; d++) {
             const int a = 5 * e + d, b = a + 5;
             const int ab[4][2] = {{a, b}, {b, a}, {a, a}, {b, b}};
