@@ -92,13 +92,13 @@ static void period_warning(lce_split *s)
     /* each part to a quarter of the bound */
     const double dt_ok = sqrt(12.0 * 0.25 * PERIOD_MAX) / w1;
     const int ns_ok = (int)ceil(sqrt(SPACE_C / (0.25 * PERIOD_MAX)));
-    char ns_txt[64] = "";
-    if (ps > 0.25 * PERIOD_MAX) snprintf(ns_txt, sizeof ns_txt, " and n_s >= %d", ns_ok);
-    lce_warn_add(&s->warn, "inertia = on: the steps taken (up to %.3g s) lengthen the first bending mode's "
-                           "period (%.4g Hz) by ~%.1e on average, the %d elements by ~%.1e: its phase "
-                           "drifts by ~%.2g rad over the run (frequency target 1e-3); set adapt = off, "
-                           "dt <= %.2g s%s",
-                 s->st.dt_max_used, w1 / 6.283185307179586, pt, s->n_s, ps, w1 * s->t * (pt + ps), dt_ok,
+    char dt_txt[64] = "", ns_txt[64] = "";
+    if (pt > 0.25 * PERIOD_MAX) snprintf(dt_txt, sizeof dt_txt, " adapt = off and dt <= %.2g s", dt_ok);
+    if (ps > 0.25 * PERIOD_MAX) snprintf(ns_txt, sizeof ns_txt, "%s n_s >= %d", dt_txt[0] ? " and" : "", ns_ok);
+    lce_warn_add(&s->warn, "inertia = on: the first bending mode's (%.4g Hz) period is ~%.1e long from the "
+                           "steps taken (up to %.3g s), ~%.1e from the %d elements: ~%.2g rad of phase over "
+                           "the run (frequency target 1e-3); set%s%s",
+                 w1 / 6.283185307179586, pt, s->st.dt_max_used, ps, s->n_s, w1 * s->t * (pt + ps), dt_txt,
                  ns_txt);
 }
 

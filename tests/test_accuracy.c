@@ -316,7 +316,7 @@ static int warned_period(const char *scene, const char *const *sets)
     const lce_warnings *w = lce_split_warnings(s);
     int hit = 0;
     for (int i = 0; i < w->n; i++)
-        if (strstr(w->msg[i], "lengthen the first bending mode's period")) {
+        if (strstr(w->msg[i], "inertia = on: the first bending mode's")) {
             hit = 1;
             fprintf(stderr, "%s: %s\n", scene, w->msg[i]);
         }
@@ -335,7 +335,15 @@ START_TEST(dynamics_that_miss_the_frequency_target_say_so)
      * must not. */
     const char *const bi[] = {"inertia=on", "t_end=1", NULL};
     const char *const os[] = {"t_end=1", NULL};
+    /* each part alone: the adaptive steps on 48 elements (0.117/48^2 = 5e-5), fixed
+     * 1e-4 s steps ((w dt)^2/12 = 1.2e-5) on the scene's 6 elements (3.3e-3) */
+    const char *const bt[] = {"inertia=on", "t_end=1", "n_s=48", NULL};
+    const char *const bs[] = {"inertia=on", "t_end=1", "adapt=off", "dt=1e-4", NULL};
+    const char *const bok[] = {"inertia=on", "t_end=0.2", "adapt=off", "dt=1e-4", "n_s=48", NULL};
     ck_assert_int_eq(warned_period("bend", bi), 1);
+    ck_assert_int_eq(warned_period("bend", bt), 1);
+    ck_assert_int_eq(warned_period("bend", bs), 1);
+    ck_assert_int_eq(warned_period("bend", bok), 0);
     ck_assert_int_eq(warned_period("oscill", os), 0);
 }
 END_TEST
