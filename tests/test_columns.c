@@ -76,7 +76,7 @@ static lce_split *frozen_run(const char *scene, const profile_t *q, const char *
     static lce_params pp;                   /* lives with the split: one at a time */
     lce_params *p = &pp;
     load(p, scene);
-    const char *const sets[] = {"J=0", "heat_model=cn", "k_a=1e-16", "h_c=0", "adapt=off",
+    const char *const sets[] = {"J=0", "decay=off", "heat_model=cn", "k_a=1e-16", "h_c=0", "adapt=off",
                                 "dt=0.05", "dt_out=0.05", "t_end=0.05", "dt_shape=0.05",
                                 "probe_S=0.3", "n_z=6", NULL};
     for (int i = 0; sets[i]; i++) set(p, sets[i]);

@@ -322,6 +322,7 @@ START_TEST(one_layer_two_elements_photostress_saturates)
      * the same for any n_z) after the lit time t_on. */
     lce_params p;
     load(&p, "photostress");
+    set(&p, "decay=off");   /* the exact bleaching solution has no relaxation */
     set(&p, "n_s=2");
     set(&p, "n_z=1");
     set(&p, "lit_from=0.5");
@@ -361,6 +362,7 @@ START_TEST(two_elements_default_photostress_sees_the_light)
     lce_params p;
     char err[512];
     load(&p, "photostress");
+    set(&p, "decay=off");   /* saturation at n_c = 1: no relaxation */
     set(&p, "n_s=2");
     ck_assert_int_eq(lce_mesh_validate(&p, err, sizeof err), LCE_EPARSE);
     ck_assert_msg(strstr(err, "--set: key 'n_s': ") == err, "%s", err);

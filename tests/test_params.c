@@ -545,8 +545,9 @@ static void check_bad(const char *what, const char *text, size_t len, int line, 
 }
 
 /* Keys with no effect in the chosen model are said, once each; the scenes as shipped say
- * nothing but photostress, whose 150 s make decay = off cost ~1.5e-3 of the saturation
- * stress (its target 1e-3); the list keeps LCE_WARN_MAX messages and counts the rest. */
+ * nothing (photostress runs decay = on: its 150 s make decay = off cost ~1.5e-3 of the
+ * saturation stress, above its target 1e-3, which the warning says); the list keeps
+ * LCE_WARN_MAX messages and counts the rest. */
 START_TEST(test_warnings)
 {
     const char *scenes[] = {"data/photostress.scene", "data/bend.scene", "data/oscill.scene"};
@@ -559,6 +560,9 @@ START_TEST(test_warnings)
         lce_warn_init(&w);
         lce_params_warnings(&p, &w);
         if (i == 0) {
+            ck_assert_msg(w.n == 0, "%s warns: %s", scenes[i], w.msg[0]);
+            ck_assert_int_eq(lce_params_set(&p, "decay=off", err, sizeof err), LCE_OK);
+            lce_params_warnings(&p, &w);
             ck_assert_int_eq(w.n, 1);
             ck_assert_ptr_nonnull(strstr(w.msg[0], "decay = off drops the cis relaxation n_c/tau "
                                          "of eq. (2): over t_end = 150 s it would lower n_c by up "

@@ -23,6 +23,7 @@ START_TEST(photostress_saturates_at_predicted_stress)
      * N = -EA <eps_bar>_S = EA C_ch (lit_to - lit_from): stress = E C_ch (lit_to - lit_from). */
     lce_params p;
     load(&p, "photostress");
+    set(&p, "decay=off");   /* the exact bleaching solution below has no relaxation */
     set(&p, "n_s=20");
     set(&p, "n_z=8");
     set(&p, "t_end=150");
@@ -402,9 +403,17 @@ START_TEST(defaults_are_converged_photostress)
     run_defaults("photostress", 1, NULL, &H1);
     ck_assert_int_eq(H0.n, H1.n);
     /* the history's stress column at t_end: tension, E C_ch (lit_to - lit_from) = 120 kPa
-     * to the bleaching left (an independent answer, and the sign of the column) */
+     * times the cis share the relaxation (decay = on) leaves in the periodic steady state:
+     * bleached, the light passes the thickness undimmed, and Gamma J n_t balances n_c/tau
+     * over a pulse period, <n_t> = 1/(tau Gamma J duty) = 1.5e-3 (duty 0.2/1.2): 119.82
+     * kPa (an independent answer, and the sign of the column) */
     double sat = H1.stress[H1.n - 1], m = 0.0;
-    ck_assert_msg(fabs(sat / 1.2e5 - 1.0) <= 1e-3, "saturation stress %.6g Pa", sat);
+    lce_params pp;
+    load(&pp, "photostress");
+    const double duty = pp.pulse_on / (pp.pulse_on + pp.pulse_off);
+    const double want = pp.E * pp.C_ch * (pp.lit_to - pp.lit_from) * (1.0 - 1.0 / (pp.tau * pp.Gamma * pp.J * duty));
+    fprintf(stderr, "photostress saturation %.6g Pa, relaxed bleaching %.6g Pa: %.2e\n", sat, want, fabs(sat / want - 1.0));
+    ck_assert_msg(fabs(sat / want - 1.0) <= 3e-4, "saturation stress %.6g Pa vs %.6g", sat, want);
     for (int i = 0; i < H0.n; i++) m = fmax(m, fabs(H0.stress[i] - H1.stress[i]) / fabs(sat));
     double es = fabs(H0.stress[H0.n - 1] - sat) / fabs(sat);
     fprintf(stderr, "photostress defaults vs refined once: history %.3e, saturation %.3e of saturation\n", m, es);
