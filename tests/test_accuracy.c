@@ -116,9 +116,11 @@ START_TEST(heat_choice_follows_the_physics_not_the_dt_setting)
      * the time error only (second order: 0.01 -> 0.005 measured 2.2e-8 L; it jumped by
      * 1.3e-4 L when the choice read the dt setting).  h = 20 um (lag 1.6e-4): CN too;
      * the two-scale model forced there is within 2e-7 L of it (measured 5.8e-8). */
-    const char *const a[] = {"h=50e-6", "dt=0.01", NULL};
-    const char *const b[] = {"h=50e-6", "dt=0.005", NULL};
-    const char *const c[] = {"h=50e-6", "dt=0.5", NULL};
+    /* decay = off: the heat model's time error alone (the relaxation's own step error,
+     * 2e-7 L here, is test_photochem's) */
+    const char *const a[] = {"h=50e-6", "dt=0.01", "decay=off", NULL};
+    const char *const b[] = {"h=50e-6", "dt=0.005", "decay=off", NULL};
+    const char *const c[] = {"h=50e-6", "dt=0.5", "decay=off", NULL};
     lce_split *s = NULL;
     run_hist("bend", a, &HA, &s);
     ck_assert_int_eq(s->ht->lumped, 0);

@@ -118,6 +118,7 @@ START_TEST(intensity_1e6_saturates_as_exact_bleaching_and_T_is_bounded)
 {
     lce_params p;
     load(&p, "bend");
+    set(&p, "decay=off");   /* the exact bleaching bounds have no relaxation */
     set(&p, "J=1e6");
     set(&p, "n_s=8");
     set(&p, "n_z=16");

@@ -573,6 +573,7 @@ START_TEST(test_warnings)
             lce_params_warnings(&p, &w);
         }
         ck_assert_msg(w.n == 0, "%s warns: %s", scenes[i], w.msg[0]);
+        ck_assert_int_eq(lce_params_set(&p, "decay=off", err, sizeof err), LCE_OK);
         ck_assert_int_eq(lce_params_set(&p, "U_minus_Delta=3e5", err, sizeof err), LCE_OK);
         ck_assert_int_eq(lce_params_set(&p, "tau=1e5", err, sizeof err), LCE_OK);
         lce_params_warnings(&p, &w);
