@@ -1,4 +1,4 @@
-/* split_impl.h -- private state of the coupled solver (split.c; tests may include it).
+/* split_impl.h -- private state of the coupled solver (split*.c; tests may include it).
  * Other modules and main.c use the accessors of split.h. */
 #ifndef LCE_SPLIT_IMPL_H
 #define LCE_SPLIT_IMPL_H
