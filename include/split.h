@@ -48,7 +48,8 @@ typedef struct lce_split lce_split;
 lce_split *lce_split_alloc(const lce_params *p, int *rc);
 
 /* The discretization chosen from p->tol (split_tol.c): out = in with n_z and (quasi-static
- * clamped-free, uniform mesh) n_s raised to what the variant needs, unless set on the
+ * clamped-free, uniform mesh) n_s raised to what the variant needs, and (quasi-static,
+ * decay = on) dt lowered to the step the cis kinetics need, unless set on the
  * command line (line_of < 0; then a warning into w, may be NULL, when coarse).  A line
  * saying what was chosen and why into buf.  lce_split_alloc calls it on its own copy of
  * p.  Allocates one photochemistry column, freed before it returns.  LCE_OK, or
@@ -58,6 +59,11 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
  * from (-1: no memory for its column), and the tip error model K_p Theta/n_s^p [L] of a method of order p. */
 double lce_split_turning(const lce_params *p);
 double lce_split_ns_error(int n_s, int order, double theta);
+/* The time-step error model of a quasi-static run with decay = on (0 where it has none):
+ * clamped-free KT_TIP theta_ch dt^2 Gamma J (Gamma J + 1/tau) [L], theta_ch the light's
+ * part of the turning bound [rad]; clamped-clamped KT_STRESS dt^2 Gamma J (Gamma J + 1/tau)
+ * [of the saturation stress]. */
+double lce_split_dt_error(const lce_params *p, double dt, double theta_ch);
 void lce_split_free(lce_split *s);
 /* The parameters in force (the copy with the chosen discretization). */
 const lce_params *lce_split_params(const lce_split *s);

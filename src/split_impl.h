@@ -28,7 +28,7 @@ typedef struct {
 struct lce_split {
     const lce_params *p;      /* = &pc */
     lce_params pc;            /* the caller's parameters with the chosen discretization */
-    char chosen[320];         /* what lce_split_choose chose and why */
+    char chosen[448];         /* what lce_split_choose chose and why */
     int n_s, n_z;
     int nq;                   /* cross-sections per element: 1 midpoint, 2 Gauss points */
     int n_cs;                 /* nq * n_s cross-sections feeding the rod */

@@ -12,7 +12,10 @@
  * A value the scene file (or the table) gives is a floor, raised where the variant needs
  * more; a value set on the command line is taken as it is (then a warning if coarse).
  * Where Newton replaces the order-4 closed form and n_s is raised, quad_s 2 -> 1 too
- * (unless set on the command line): the same order at half the cross-sections. */
+ * (unless set on the command line): the same order at half the cross-sections.
+ * dt (quasi-static, decay = on): the largest step the cis update's measured second-order
+ * error model allows (choose_dt below); same policy: the scene's dt is a ceiling lowered
+ * where the variant needs it, a dt set on the command line is taken (a warning if coarse). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -71,19 +74,27 @@ static double kappa_light_max(const lce_params *p, int n_z)
     return km;
 }
 
-double lce_split_turning(const lce_params *p)
+/* The turning bound, and its chemical part (the light's spontaneous curvature) into *chem. */
+static double turning(const lce_params *p, double *chem)
 {
     double th = 0.0;
+    *chem = 0.0;
     if (p->effects != LCE_FX_THERMAL && p->J > 0.0 && p->Gamma > 0.0) {
         const double k = kappa_light_max(p, p->n_z);
         if (k < 0.0) return -1.0;
-        th += k * p->L * (p->lit_to - p->lit_from);
+        th += *chem = k * p->L * (p->lit_to - p->lit_from);
     }
     if (p->effects != LCE_FX_CHEMICAL) th += lce_heat_kappa_th0(p) * p->L * (p->lit_to - p->lit_from);
     const double EI = p->E * p->w * p->h * p->h * p->h / 12.0, L = p->L;
     th += fabs(p->gravity) * (p->rho * p->w * p->h * L * L * L / 6.0 + p->tip_mass * L * L / 2.0) / EI;
     th += hypot(p->tip_force_x, p->tip_force_y) * L * L / (2.0 * EI);
     return th + fabs(p->tip_angle0);
+}
+
+double lce_split_turning(const lce_params *p)
+{
+    double chem;
+    return turning(p, &chem);
 }
 
 /* The n_s the tip error model asks for: e = K_p Theta / n^p <= tol/2. */
@@ -123,6 +134,79 @@ static void note(char *buf, size_t len, size_t *o, const char *fmt, ...)
     if (n > 0) *o += (size_t)n;
 }
 
+/* ---- the time step ---------------------------------------------------------------- */
+
+/* decay = on: the cis update of eq. (2) holds the layer intensity at the trapezoid of its
+ * two ends over a step (photochem.c), second order in dt at the kinetics' rates: n_c
+ * moves at most at Gamma J and relaxes at Gamma J + 1/tau, so the local error goes with
+ * dt^3 Gamma J (Gamma J + 1/tau) and the global one with dt^2 times that.  Measured
+ * (docs/accuracy.md: bend and photostress at fixed steps against dt-refined runs, the
+ * time error alone; J = 40 .. 4e4, h = 10, 50 um, tau = 0.1, 1, 1e4 s; order 2.0):
+ *   tip [L]:      e = KT_TIP Theta_ch dt^2 Gamma J (Gamma J + 1/tau), Theta_ch the
+ *                 light's part of the turning bound (e/(Theta_ch dt^2 rate^2) 0.005 ..
+ *                 0.026, the largest at J = 4000 where the first step's error leads);
+ *   stress [of the saturation]: e = KT_STRESS dt^2 Gamma J (Gamma J + 1/tau) (effects
+ *                 = chemical: 0.0073 .. 0.0075 at J = 400, 4000).
+ * The adaptive controller does not replace this bound: its estimate (the strain moments'
+ * third differences) misses the lag of a thick beam's bleaching front (bend h = 50 um,
+ * J = 4000: 5.1e-4 L at rtol = 1e-4, 6.6e-5 L even at rtol = 1e-6); it only shortens the
+ * steps below the ceiling.  decay = off updates n_c exactly for a constant intensity:
+ * what is left (the intensity the beam's angle changes) the controller sees and keeps
+ * (J = 4000, 4e4: 1.6e-5, 1.2e-5 L at the scene's dt), so no ceiling is taken there. */
+#define KT_TIP 0.027
+#define KT_STRESS 0.008
+
+/* Gamma J (Gamma J + 1/tau) [1/s^2], 0 where the ceiling does not apply. */
+static double kinetic_rate2(const lce_params *p)
+{
+    if (!p->decay || p->inertia || p->effects == LCE_FX_THERMAL || !(p->J > 0.0) || !(p->Gamma > 0.0))
+        return 0.0;
+    const double gj = p->Gamma * p->J;
+    return gj * (gj + (p->tau > 0.0 ? 1.0 / p->tau : 0.0));
+}
+
+double lce_split_dt_error(const lce_params *p, double dt, double theta_ch)
+{
+    const double k = p->bc == LCE_BC_CLAMPED_FREE ? KT_TIP * theta_ch : KT_STRESS;
+    return k * dt * dt * kinetic_rate2(p);
+}
+
+/* The largest step: e(dt) <= tol/2, two significant digits (rounded down), kept at or
+ * above dt_min and at most 1e8 steps over the run. */
+static double dt_needed(const lce_params *p, double theta_ch, double tol)
+{
+    const double e1 = lce_split_dt_error(p, 1.0, theta_ch);
+    if (!(e1 > 0.0)) return INFINITY;
+    double dt = sqrt(0.5 * tol / e1);
+    const double dec = pow(10.0, floor(log10(dt)) - 1.0);
+    dt = floor(dt / dec * (1.0 + 1e-12)) * dec;
+    return fmax(dt, fmax(p->dt_min, 1e-8 * p->t_end));
+}
+
+/* The step from tol (quasi-static only: dynamic runs keep their dt); theta_ch < 0: not
+ * computed yet (the n_s choice did not run). */
+static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, char *buf, size_t len,
+                     size_t *o, double theta_ch)
+{
+    if (!(kinetic_rate2(in) > 0.0)) return LCE_OK;
+    if (theta_ch < 0.0 && in->bc == LCE_BC_CLAMPED_FREE && turning(out, &theta_ch) < 0.0) return LCE_ENOMEM;
+    const double need = dt_needed(in, theta_ch, in->tol), gj = in->Gamma * in->J;
+    const char *unit = in->bc == LCE_BC_CLAMPED_FREE ? "L on the tip" : "of the saturation stress";
+    char why[96];
+    snprintf(why, sizeof why, "cis kinetics: Gamma J = %.3g /s, 1/tau = %.2g /s", gj, in->tau > 0.0 ? 1.0 / in->tau : 0.0);
+    if (on_command_line(in, "dt") || in->dt <= need) {
+        note(buf, len, o, "; dt %g s as set (needs <= %.2g s: %s)", in->dt, need, why);
+        if (in->dt > need && w)
+            lce_warn_add(w, "dt = %g s is coarse for the cis kinetics (Gamma J = %.3g /s, decay = on): expect "
+                            "up to ~%.0e %s (tol = %g); set dt <= %.2g s",
+                         in->dt, gj, lce_split_dt_error(in, in->dt, theta_ch), unit, in->tol, need);
+    } else {
+        out->dt = need;
+        note(buf, len, o, "; dt %g -> %.2g s (%s)", in->dt, need, why);
+    }
+    return LCE_OK;
+}
+
 int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, char *buf, size_t len)
 {
     *out = *in;
@@ -133,6 +217,7 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
         return LCE_OK;
     }
     char why[160];
+    double theta_ch = -1.0;   /* the light's part of the turning, once the n_s choice has it */
     /* n_z: the layers the bleaching front and the thermal curvature ask for */
     const int nzn = nz_needed(in, in->tol);
     snprintf(why, sizeof why, "h/d = %.3g", in->h / in->d);
@@ -148,7 +233,7 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
              in->inertia ? "dynamics" : in->bc != LCE_BC_CLAMPED_FREE ? "clamped-clamped" : "graded mesh");
     } else {
         const int order = lce_rod_default_order(out);
-        const double th = lce_split_turning(out);
+        const double th = turning(out, &theta_ch);
         if (th < 0.0) return LCE_ENOMEM;
         int nsn = ns_needed(th, order, in->tol);
         if ((double)nsn * out->n_z > 4e6) nsn = (int)(4e6 / out->n_z);
@@ -172,5 +257,6 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
             }
         }
     }
-    return LCE_OK;
+    /* dt: the ceiling the cis update's error model asks for */
+    return choose_dt(in, out, w, buf, len, &o, theta_ch);
 }

@@ -311,6 +311,95 @@ START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
 }
 END_TEST
 
+/* The time error alone: a variant as the program runs it against the same variant with
+ * dt-refined steps (rtol = 1e-8, atol = 1e-12, dt = 2.5e-4 s for bend, 1e-3 s for
+ * photostress; n_s, n_z as chosen for both): bend's tip [L], photostress's stress history
+ * [of its last value].  The chosen (or set) dt into *dt, a "dt = ... is coarse" warning
+ * into *warned. */
+static double time_error(const char *scene, const char *const *var, double *dt, int *warned)
+{
+    const int bend = !strcmp(scene, "bend");
+    lce_split *s = NULL;
+    run_hist(scene, var, &HA, &s);
+    *dt = lce_split_params(s)->dt;
+    const lce_warnings *w = lce_split_warnings(s);
+    *warned = 0;
+    for (int i = 0; i < w->n; i++)
+        if (strstr(w->msg[i], "is coarse for the cis kinetics")) {
+            *warned = 1;
+            fprintf(stderr, "  warning: %s\n", w->msg[i]);
+        }
+    lce_split_free(s);
+    const char *ref[16];
+    int k = 0;
+    for (; var[k]; k++) ref[k] = var[k];
+    ref[k++] = bend ? "dt=2.5e-4" : "dt=1e-3";
+    ref[k++] = "rtol=1e-8";
+    ref[k++] = "atol=1e-12";
+    ref[k] = NULL;
+    run_hist(scene, ref, &HB, NULL);
+    if (bend) return tip_diff(&HA, &HB, 5e-3, NULL);
+    const int c = col(&HB, "stress");
+    return col_diff(&HA, &HB, "stress") / fabs(HB.v[HB.n - 1][c]);
+}
+
+START_TEST(fast_cis_kinetics_get_their_step)
+{
+    /* decay = on: the cis update's step error model (split_tol.c: KT_TIP Theta dt^2 Gamma J
+     * (Gamma J + 1/tau) on the tip, KT_STRESS dt^2 Gamma J (Gamma J + 1/tau) on the stress)
+     * lowers the scene's dt = 0.05 s where the kinetics are fast.  Measured time errors:
+     * bend J = 4e4 (t_end 0.5 s): dt 9.7e-4 s, 2.87e-5 L (the scene's dt, its adaptive
+     * steps: 1.01e-4 L); bend h = 50 um, J = 4000 (t_end 3 s): dt 0.011 s, 2.97e-5 L (the
+     * scene's dt: 5.15e-4 L, the controller does not see the bleaching front's lag);
+     * photostress h = 50 um, J = 4000 (t_end 10 s): dt 0.019 s, 4.12e-5 of the stress (the
+     * scene's dt: 2.15e-4).  A dt set on the command line is taken as it is, and said. */
+    static const struct { const char *sc, *a, *b, *c; double dt, e, e_set; } v[] = {
+        {"bend", "J=40000", "t_end=0.5", NULL, 9.7e-4, 2.87e-5, 1.01e-4},
+        {"bend", "h=50e-6", "J=4000", "t_end=3", 0.011, 2.97e-5, 5.15e-4},
+        {"photostress", "h=50e-6", "J=4000", "t_end=10", 0.019, 4.12e-5, 2.15e-4},
+    };
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        const char *const var[] = {v[i].a, v[i].b, v[i].c, NULL};
+        double dt, dt_set;
+        int warned, warned_set;
+        double e = time_error(v[i].sc, var, &dt, &warned);
+        const char *const var_set[] = {"dt=0.05", v[i].a, v[i].b, v[i].c, NULL};
+        double e_set = time_error(v[i].sc, var_set, &dt_set, &warned_set);
+        fprintf(stderr, "%s %s %s: dt %.3g s chosen from tol = 1e-4: time error %.3e; "
+                "--set dt=0.05: %.3e, %swarned\n", v[i].sc, v[i].a, v[i].b, dt, e, e_set,
+                warned_set ? "" : "not ");
+        ck_assert_double_le(e, fmin(1.5 * v[i].e, 0.5e-4));
+        ck_assert_double_ge(e_set, 0.8 * v[i].e_set);
+        ck_assert_double_eq_tol(dt, v[i].dt, 1e-12);
+        ck_assert_int_eq(warned, 0);
+        ck_assert_double_eq_tol(dt_set, 0.05, 1e-15);
+        ck_assert_int_eq(warned_set, 1);
+    }
+}
+END_TEST
+
+START_TEST(the_scene_defaults_keep_their_step)
+{
+    /* bend and photostress (Gamma J = 0.4 /s) need <= 0.097 s and 0.19 s: their dt =
+     * 0.05 s stays, and with it the regress record; dynamics keep theirs. */
+    static const char *const sc[] = {"bend", "photostress", "oscill"};
+    static const double dt[] = {0.05, 0.05, 5e-4};
+    for (int i = 0; i < 3; i++) {
+        lce_params p, q;
+        load(&p, sc[i]);
+        char buf[512];
+        lce_warnings w;
+        lce_warn_init(&w);
+        ck_assert_int_eq(lce_split_choose(&p, &q, &w, buf, sizeof buf), LCE_OK);
+        fprintf(stderr, "%s: %s\n", sc[i], buf);
+        ck_assert_double_eq(q.dt, dt[i]);
+        ck_assert_double_eq(q.rtol, p.rtol);
+        ck_assert_int_eq(w.n, 0);
+        ck_assert_ptr_nonnull(strstr(buf, i < 2 ? "dt 0.05 s as set" : "dynamics"));
+    }
+}
+END_TEST
+
 static int warned_period(const char *scene, const char *const *sets)
 {
     lce_split *s = NULL;
@@ -364,6 +453,8 @@ int main(void)
     tcase_add_test(tc, thick_beams_get_the_layers_of_their_optical_thickness);
     tcase_add_test(tc, a_coarse_n_s_set_on_the_command_line_is_said);
     tcase_add_test(tc, dynamics_that_miss_the_frequency_target_say_so);
+    tcase_add_test(tc, fast_cis_kinetics_get_their_step);
+    tcase_add_test(tc, the_scene_defaults_keep_their_step);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
