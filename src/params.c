@@ -97,7 +97,7 @@ static const key_t_ KEYS[] = {
     I(n_z, 16, 1, 10000, "-", "layers through the thickness"),
     I(quad_s, 1, 1, 2, "-", "cross-sections per element: 1 (midpoint) or 2 (the two Gauss points; 4th order along S with the quasi-static clamped-free closed form)"),
     D(mesh_grade, 1, 1, 1e4, 0, "-", "ratio of the last to the first element size (> 1: finer at the clamp)"),
-    D(dt, 0.05, 0, 1e6, 1, "s", "time step, or the largest step when adapt = on"),
+    D(dt, 0.05, 0, 1e6, 1, "s", "time step, or the largest step when adapt = on; quasi-static with decay = on, tol may lower it to the step the cis kinetics ask for"),
     D(dt_min, 1e-9, 0, 1e3, 1, "s", "smallest step before the run fails"),
     B(adapt, 1, "on: adaptive step with rtol/atol (dt is then the largest step)"),
     D(rtol, 1e-4, 0, 1, 1, "-", "relative local error tolerance of the adaptive step"),
@@ -106,7 +106,7 @@ static const key_t_ KEYS[] = {
     I(split_max, 30, 1, 10000, "-", "staggered iterations before the step is retried smaller"),
     EN(heat_model, LCE_HEAT_AUTO, HEAT_WORDS, "heat stage: cn (Crank-Nicolson through the thickness), lumped (two-scale: exact mean, quasi-steady profile) or auto (two-scale where its lag is <= 1e-4, else CN)"),
     EN(rod_solver, LCE_RODSOLVE_AUTO, ROD_WORDS, "quasi-static rod: auto (the closed form where it is exact -- clamped-free, no gravity or tip load, so f = 0 by statics -- else Newton) or newton (Newton on the linear-theta element everywhere: the benchmark's full model; with quad_s = 2 it takes the two sections' mean)"),
-    D(tol, 1e-4, 0, 1, 0, "-", "accuracy target of the discretization, a free tip's position in units of L: n_z is raised to the layers the optical thickness h/d asks for, and quasi-static clamped-free n_s to what the rod method's order asks for under the variant's turning (light, gravity, tip loads), where the scene file's value is coarser (summary.tsv: discretization_chosen); a key set on the command line is taken as it is; 0 = off"),
+    D(tol, 1e-4, 0, 1, 0, "-", "accuracy target of the discretization, a free tip's position in units of L: n_z is raised to the layers the optical thickness h/d asks for, quasi-static clamped-free n_s to what the rod method's order asks for under the variant's turning (light, gravity, tip loads), and (quasi-static, decay = on) dt lowered to the step the cis kinetics' rate Gamma J (Gamma J + 1/tau) asks for (clamped-clamped: the stress relative to its saturation), where the scene file's value is coarser (summary.tsv: discretization_chosen); a key set on the command line is taken as it is; 0 = off"),
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 
