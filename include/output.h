@@ -111,6 +111,11 @@ int lce_table_open(lce_table *t, lce_out *o, const char *name, int ncol, const c
 /* v as snprintf(buf, 25, "%.17g", v) writes it (byte for byte, computed without printf
  * for 1e-16 <= |v| < 1e16: output_fmt.c); buf holds >= 25 bytes.  Returns the length. */
 int lce_fmt_g17(char *buf, double v);
+/* Append printf(fmt, ...) to buf at *o (len bytes in all) and advance *o by the length
+ * it wanted, so *o >= len says the text did not fit (it is then cut, NUL-terminated while
+ * *o < len).  For the summary lines of the library's and main's writers: output_fmt.c. */
+void lce_fmt_put(char *buf, size_t len, size_t *o, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
 /* One row of ncol values (%.17g), buffered; the buffer goes out in whole rows. */
 void lce_table_row(lce_table *t, const double *v);
 /* Write what is buffered (whole rows).  LCE_OK or LCE_EIO. */

@@ -17,7 +17,6 @@
  * the equilibrium), 3 no steady state found, 75 DIR in use by another run.
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,16 +73,6 @@ static int stab_option(int argc, char **argv, int i, void *ctx)
     return 0;
 }
 
-static void put(char *buf, size_t len, size_t *o, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static void put(char *buf, size_t len, size_t *o, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(buf + *o, *o < len ? len - *o : 0, fmt, ap);
-    va_end(ap);
-    if (n > 0) *o += (size_t)n;
-}
-
 static double cpu_seconds(void)
 {
     struct rusage ru;
@@ -110,15 +99,15 @@ static void put_params(const lce_params *p, char *buf, size_t len, size_t *o)
     char v[64];
     for (int k = 0; k < lce_params_nkeys(); k++) {
         lce_params_format(p, k, v, sizeof v);
-        put(buf, len, o, "%s\t%s\n", lce_params_key(k), v);
+        lce_fmt_put(buf, len, o, "%s\t%s\n", lce_params_key(k), v);
     }
 }
 
 static void put_mode(const char *pre, const lce_stab_mode *md, char *buf, size_t len, size_t *o)
 {
-    put(buf, len, o, "%s_sigma_per_s\t%.17g\n%s_freq_Hz\t%.17g\n%s_rod_mode\t%d\n", pre, md->re, pre,
+    lce_fmt_put(buf, len, o, "%s_sigma_per_s\t%.17g\n%s_freq_Hz\t%.17g\n%s_rod_mode\t%d\n", pre, md->re, pre,
         md->im / (2.0 * 3.14159265358979323846), pre, md->rod_mode);
-    put(buf, len, o, "%s_share_rod\t%.6g\n%s_share_photo\t%.6g\n%s_share_heat\t%.6g\n", pre,
+    lce_fmt_put(buf, len, o, "%s_share_rod\t%.6g\n%s_share_photo\t%.6g\n%s_share_heat\t%.6g\n", pre,
         md->share_rod, pre, md->share_photo, pre, md->share_heat);
 }
 
@@ -170,19 +159,19 @@ static int write_single(const lce_params *p, const lce_stab *st, lce_out *out, c
         lce_table_row(&tb, v);
     }
     if (lce_table_close(&tb) != LCE_OK || rc != LCE_OK) return EXIT_IO;
-    put(sum, len, o, "steady_method\t%s\n", steady_name(in->steady_method));
-    put(sum, len, o, "steady_newton_iters\t%d\nsteady_continuation_steps\t%d\nsteady_march_s\t%.9g\n",
+    lce_fmt_put(sum, len, o, "steady_method\t%s\n", steady_name(in->steady_method));
+    lce_fmt_put(sum, len, o, "steady_newton_iters\t%d\nsteady_continuation_steps\t%d\nsteady_march_s\t%.9g\n",
         in->steady_iters, in->steady_substeps, in->steady_t_march);
-    put(sum, len, o, "steady_residual_rad\t%.3g\n", in->steady_residual);
-    put(sum, len, o, "tip_x\t%.17g\ntip_y\t%.17g\ntip_theta\t%.17g\n", in->tip_x, in->tip_y, in->tip_theta);
-    put(sum, len, o, "graze_min\t%.6g\n", in->graze);
-    put(sum, len, o, "unknowns_full\t%d\nunknowns_reduced\t%d\neigenvalues\t%d\n", in->n_full,
+    lce_fmt_put(sum, len, o, "steady_residual_rad\t%.3g\n", in->steady_residual);
+    lce_fmt_put(sum, len, o, "tip_x\t%.17g\ntip_y\t%.17g\ntip_theta\t%.17g\n", in->tip_x, in->tip_y, in->tip_theta);
+    lce_fmt_put(sum, len, o, "graze_min\t%.6g\n", in->graze);
+    lce_fmt_put(sum, len, o, "unknowns_full\t%d\nunknowns_reduced\t%d\neigenvalues\t%d\n", in->n_full,
         in->n_reduced, in->n_modes);
     put_mode("leading", &md[0], sum, len, o);
-    put(sum, len, o, "stable\t%s\n", md[0].re < 0.0 ? "yes" : "no");
+    lce_fmt_put(sum, len, o, "stable\t%s\n", md[0].re < 0.0 ? "yes" : "no");
     int nw;
     const double *w = lce_stab_rod_omega(st, &nw);
-    for (int k = 0; k < nw && k < 3; k++) put(sum, len, o, "rod_omega_%d_rad_s\t%.17g\n", k + 1, w[k]);
+    for (int k = 0; k < nw && k < 3; k++) lce_fmt_put(sum, len, o, "rod_omega_%d_rad_s\t%.17g\n", k + 1, w[k]);
     msg("%s: steady state by %s, tip (%.6g, %.6g) m; leading eigenvalue %.6g %+.6gi 1/s (%.6g Hz, rod "
         "mode %d): %s", p->name, steady_name(in->steady_method), in->tip_x, in->tip_y, md[0].re, md[0].im,
         md[0].im / (2.0 * 3.14159265358979323846), md[0].rod_mode, md[0].re < 0.0 ? "stable" : "unstable");
@@ -224,18 +213,18 @@ static int write_find(const lce_params *p, const stab_opts *so, const lce_stab_f
         lce_table_row(&tb, v);
     }
     if (lce_table_close(&tb) != LCE_OK || rc != LCE_OK) return EXIT_IO;
-    put(sum, len, o, "find_key\t%s\nfind_lo\t%.17g\nfind_hi\t%.17g\nfind_points\t%d\nfind_all\t%s\n",
+    lce_fmt_put(sum, len, o, "find_key\t%s\nfind_lo\t%.17g\nfind_hi\t%.17g\nfind_points\t%d\nfind_all\t%s\n",
         so->key, so->lo, so->hi, fo->points, so->all ? "yes" : "no");
-    put(sum, len, o, "find_rtol\t%.3g\ncrossings\t%d\n", fo->rtol, res->n_cross);
+    lce_fmt_put(sum, len, o, "find_rtol\t%.3g\ncrossings\t%d\n", fo->rtol, res->n_cross);
     for (int c = 0; c < res->n_cross; c++) {
         char sfx[16] = "";
         if (c) snprintf(sfx, sizeof sfx, "_%d", c + 1);
-        put(sum, len, o, "critical_%s%s\t%.17g\ncritical_freq_Hz%s\t%.17g\n", so->key, sfx, res->crit[c], sfx,
+        lce_fmt_put(sum, len, o, "critical_%s%s\t%.17g\ncritical_freq_Hz%s\t%.17g\n", so->key, sfx, res->crit[c], sfx,
             res->crit_freq[c]);
-        put(sum, len, o, "critical_width%s\t%.3g\ncritical_direction%s\t%s\n", sfx, res->crit_width[c], sfx,
+        lce_fmt_put(sum, len, o, "critical_width%s\t%.3g\ncritical_direction%s\t%s\n", sfx, res->crit_width[c], sfx,
             res->crit_dir[c] > 0 ? "destabilizing (sigma rises through 0 with the key)"
                                  : "restabilizing (sigma falls through 0 with the key)");
-        put(sum, len, o, "critical_refined%s\t%s\n", sfx, res->crit_refined[c] ? "yes" : "no");
+        lce_fmt_put(sum, len, o, "critical_refined%s\t%s\n", sfx, res->crit_refined[c] ? "yes" : "no");
         if (res->crit_refined[c])
             msg("%s: sigma = 0 at %s = %.9g (frequency %.6g Hz, %s)", p->name, so->key, res->crit[c],
                 res->crit_freq[c], res->crit_dir[c] > 0 ? "destabilizing" : "restabilizing");
@@ -247,9 +236,9 @@ static int write_find(const lce_params *p, const stab_opts *so, const lce_stab_f
     if (!res->n_cross)
         msg("%s: no crossing of sigma = 0 for %s in [%g, %g] (%d points)", p->name, so->key, so->lo, so->hi,
             res->n_path);
-    put(sum, len, o, "evaluations\t%d\nfull_eigensolves\t%d\ntracked_eigensolves\t%d\n", res->n_eval,
+    lce_fmt_put(sum, len, o, "evaluations\t%d\nfull_eigensolves\t%d\ntracked_eigensolves\t%d\n", res->n_eval,
         res->n_full_eig, res->n_tracked);
-    put(sum, len, o, "steady_method_worst\t%s\nskipped\t%d\nskip_note\t%s\n", steady_name(res->steady_worst),
+    lce_fmt_put(sum, len, o, "steady_method_worst\t%s\nskipped\t%d\nskip_note\t%s\n", steady_name(res->steady_worst),
         res->n_skipped, res->note[0] ? res->note : "none");
     if (res->n_skipped) msg("warning: %d points skipped (%s)", res->n_skipped, res->note);
     return 0;
@@ -300,11 +289,11 @@ int cmd_stability(int argc, char **argv)
     put_params(&p, sum, sizeof sum, &o);
     status = so.find ? write_find(&p, &so, &fo, &res, out, sum, sizeof sum, &o)
                      : write_single(&p, st, out, sum, sizeof sum, &o);
-    put(sum, sizeof sum, &o, "analysis\tlinear stability of the steady lit equilibrium (docs/stability.md)\n");
-    put(sum, sizeof sum, &o, "eigensolver\tdgeev (balanced) on the reduced ODE, the leading eigenvalues "
+    lce_fmt_put(sum, sizeof sum, &o, "analysis\tlinear stability of the steady lit equilibrium (docs/stability.md)\n");
+    lce_fmt_put(sum, sizeof sum, &o, "eigensolver\tdgeev (balanced) on the reduced ODE, the leading eigenvalues "
                              "polished by inverse iteration; --find: tracked by inverse iteration in Brent's method\n");
-    put(sum, sizeof sum, &o, "cpu_s\t%.6g\nwall_s\t%.6g\n", cpu, wall);
-    put(sum, sizeof sum, &o, "status\t%s\n", status ? "failed" : "complete");
+    lce_fmt_put(sum, sizeof sum, &o, "cpu_s\t%.6g\nwall_s\t%.6g\n", cpu, wall);
+    lce_fmt_put(sum, sizeof sum, &o, "status\t%s\n", status ? "failed" : "complete");
     if (o >= sizeof sum) { msg("summary.tsv: text too long"); status = status ? status : EXIT_IO; }
     if (lce_out_finish(out, sum, status == 0, err, sizeof err) != LCE_OK) {
         msg("%s", err);

@@ -12,6 +12,7 @@
  * snprintf(buf, 25, "%.17g", v) (test_output checks it on random bit patterns, decimal
  * boundaries and exact ties). */
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -116,4 +117,13 @@ int lce_fmt_g17(char *buf, double v)
     }
     *b = '\0';
     return (int)(b - buf);
+}
+
+void lce_fmt_put(char *buf, size_t len, size_t *o, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf + *o, *o < len ? len - *o : 0, fmt, ap);
+    va_end(ap);
+    if (n > 0) *o += (size_t)n;
 }

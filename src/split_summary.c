@@ -4,18 +4,10 @@
 #include "split_impl.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
-static void put(char *buf, size_t len, size_t *o, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(buf + *o, *o < len ? len - *o : 0, fmt, ap);
-    va_end(ap);
-    if (n > 0) *o += (size_t)n;
-}
+#include "output.h"
 
 int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
 {
@@ -24,65 +16,65 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     char v[64];
     for (int k = 0; k < lce_params_nkeys(); k++) {
         lce_params_format(p, k, v, sizeof v);
-        put(buf, len, &o, "%s\t%s\n", lce_params_key(k), v);
+        lce_fmt_put(buf, len, &o, "%s\t%s\n", lce_params_key(k), v);
     }
-    put(buf, len, &o, "status\t%s\n", status == LCE_OK ? "complete" : lce_strerror(status));
+    lce_fmt_put(buf, len, &o, "status\t%s\n", status == LCE_OK ? "complete" : lce_strerror(status));
     if (p->inertia && p->rho_inf < 1.0)
-        put(buf, len, &o, "model_rod\tgeneralized-alpha rho_inf = %.17g\n", p->rho_inf);
+        lce_fmt_put(buf, len, &o, "model_rod\tgeneralized-alpha rho_inf = %.17g\n", p->rho_inf);
     else
-        put(buf, len, &o, "model_rod\t%s\n", p->inertia ? "newmark-average-acceleration" : "quasi-static");
-    put(buf, len, &o, "rod_method\t%s\n", s->rod->method ? s->rod->method : "?");
-    put(buf, len, &o, "rod_order_S\t%d\n", s->rod->order_S);
+        lce_fmt_put(buf, len, &o, "model_rod\t%s\n", p->inertia ? "newmark-average-acceleration" : "quasi-static");
+    lce_fmt_put(buf, len, &o, "rod_method\t%s\n", s->rod->method ? s->rod->method : "?");
+    lce_fmt_put(buf, len, &o, "rod_order_S\t%d\n", s->rod->order_S);
     char hm[192] = "off (effects = chemical)";   /* T does not enter eq. (1): nothing dropped */
     if (s->ht) lce_heat_describe(s->ht, hm, sizeof hm);
-    put(buf, len, &o, "model_heat\t%s\n", hm);
-    put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
-    put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"
+    lce_fmt_put(buf, len, &o, "model_heat\t%s\n", hm);
+    lce_fmt_put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
+    lce_fmt_put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"
                                : p->effects == LCE_FX_CHEMICAL ? "chemical" : "thermal");
-    put(buf, len, &o, "discretization_chosen\ttol = %g: %s\n", p->tol, s->chosen);
-    put(buf, len, &o, "cross_sections\t%d (%d per element + 1 probe)\n", s->n_all, s->nq);
-    put(buf, len, &o, "probe_element\t%d\n", s->probe_e);
-    put(buf, len, &o, "h_first_element\t%.17g\n", s->S[1] - s->S[0]);
-    put(buf, len, &o, "h_last_element\t%.17g\n", s->S[s->n_s] - s->S[s->n_s - 1]);
-    put(buf, len, &o, "t_reached\t%.17g\n", s->t);
-    put(buf, len, &o, "wall_s\t%.9g\n", s->st.wall_s);
-    put(buf, len, &o, "wall_photo_s\t%.9g\n", s->st.t_photo);
-    put(buf, len, &o, "wall_heat_s\t%.9g\n", s->st.t_heat);
-    put(buf, len, &o, "wall_rod_s\t%.9g\n", s->st.t_rod);
-    put(buf, len, &o, "wall_output_s\t%.9g\n", s->st.t_out);
-    put(buf, len, &o, "steps\t%ld\n", s->st.steps);
-    put(buf, len, &o, "rejected_steps\t%ld\n", s->st.rejected_steps);
-    put(buf, len, &o, "rejected_by_error\t%ld\n", s->st.rejected_error);
-    put(buf, len, &o, "rejected_by_solver\t%ld\n", s->st.rejected_solver);
-    put(buf, len, &o, "split_iters\t%ld\n", s->st.split_iters);
-    put(buf, len, &o, "split_iters_max\t%d\n", s->st.split_iters_max);
-    put(buf, len, &o, "rod_calls\t%ld\n", s->st.rod_calls);
-    put(buf, len, &o, "newton_iters\t%ld\n", s->st.newton_iters);
-    put(buf, len, &o, "heat_factorizations\t%ld\n", s->ht ? s->ht->n_factor : 0L);
-    put(buf, len, &o, "band_factorizations\t%ld\n", s->rod->n_factor);
-    put(buf, len, &o, "band_solves\t%ld\n", s->rod->n_solve);
-    put(buf, len, &o, "model_shadow\t%s\n", p->shadow ? "on (light_shade.c)" : "off");
+    lce_fmt_put(buf, len, &o, "discretization_chosen\ttol = %g: %s\n", p->tol, s->chosen);
+    lce_fmt_put(buf, len, &o, "cross_sections\t%d (%d per element + 1 probe)\n", s->n_all, s->nq);
+    lce_fmt_put(buf, len, &o, "probe_element\t%d\n", s->probe_e);
+    lce_fmt_put(buf, len, &o, "h_first_element\t%.17g\n", s->S[1] - s->S[0]);
+    lce_fmt_put(buf, len, &o, "h_last_element\t%.17g\n", s->S[s->n_s] - s->S[s->n_s - 1]);
+    lce_fmt_put(buf, len, &o, "t_reached\t%.17g\n", s->t);
+    lce_fmt_put(buf, len, &o, "wall_s\t%.9g\n", s->st.wall_s);
+    lce_fmt_put(buf, len, &o, "wall_photo_s\t%.9g\n", s->st.t_photo);
+    lce_fmt_put(buf, len, &o, "wall_heat_s\t%.9g\n", s->st.t_heat);
+    lce_fmt_put(buf, len, &o, "wall_rod_s\t%.9g\n", s->st.t_rod);
+    lce_fmt_put(buf, len, &o, "wall_output_s\t%.9g\n", s->st.t_out);
+    lce_fmt_put(buf, len, &o, "steps\t%ld\n", s->st.steps);
+    lce_fmt_put(buf, len, &o, "rejected_steps\t%ld\n", s->st.rejected_steps);
+    lce_fmt_put(buf, len, &o, "rejected_by_error\t%ld\n", s->st.rejected_error);
+    lce_fmt_put(buf, len, &o, "rejected_by_solver\t%ld\n", s->st.rejected_solver);
+    lce_fmt_put(buf, len, &o, "split_iters\t%ld\n", s->st.split_iters);
+    lce_fmt_put(buf, len, &o, "split_iters_max\t%d\n", s->st.split_iters_max);
+    lce_fmt_put(buf, len, &o, "rod_calls\t%ld\n", s->st.rod_calls);
+    lce_fmt_put(buf, len, &o, "newton_iters\t%ld\n", s->st.newton_iters);
+    lce_fmt_put(buf, len, &o, "heat_factorizations\t%ld\n", s->ht ? s->ht->n_factor : 0L);
+    lce_fmt_put(buf, len, &o, "band_factorizations\t%ld\n", s->rod->n_factor);
+    lce_fmt_put(buf, len, &o, "band_solves\t%ld\n", s->rod->n_solve);
+    lce_fmt_put(buf, len, &o, "model_shadow\t%s\n", p->shadow ? "on (light_shade.c)" : "off");
     if (p->shadow) {
-        put(buf, len, &o, "shaded_steps\t%ld\n", s->st.shaded_steps);
-        put(buf, len, &o, "shaded_max\t%.9g\n", s->st.shaded_max);
+        lce_fmt_put(buf, len, &o, "shaded_steps\t%ld\n", s->st.shaded_steps);
+        lce_fmt_put(buf, len, &o, "shaded_max\t%.9g\n", s->st.shaded_max);
     }
-    put(buf, len, &o, "dt_min_used\t%.17g\n", s->st.steps ? s->st.dt_min_used : 0.0);
-    put(buf, len, &o, "dt_max_used\t%.17g\n", s->st.dt_max_used);
-    put(buf, len, &o, "warnings\t");
-    for (int i = 0; i < s->warn.n; i++) put(buf, len, &o, "%s%s", i ? " | " : "", s->warn.msg[i]);
-    if (s->warn.dropped) put(buf, len, &o, " | (%d more)", s->warn.dropped);
-    put(buf, len, &o, "%s\n", s->warn.n ? "" : "none");
+    lce_fmt_put(buf, len, &o, "dt_min_used\t%.17g\n", s->st.steps ? s->st.dt_min_used : 0.0);
+    lce_fmt_put(buf, len, &o, "dt_max_used\t%.17g\n", s->st.dt_max_used);
+    lce_fmt_put(buf, len, &o, "warnings\t");
+    for (int i = 0; i < s->warn.n; i++) lce_fmt_put(buf, len, &o, "%s%s", i ? " | " : "", s->warn.msg[i]);
+    if (s->warn.dropped) lce_fmt_put(buf, len, &o, " | (%d more)", s->warn.dropped);
+    lce_fmt_put(buf, len, &o, "%s\n", s->warn.n ? "" : "none");
     if (status == LCE_OK) {
         int m = lce_split_window_summary(s, o < len ? buf + o : NULL, o < len ? len - o : 0);
         if (m > 0) o += (size_t)m;
     }
     if (status != LCE_OK && s->fail_stage) {
-        put(buf, len, &o, "fail_stage\t%s\n", s->fail_stage);
-        put(buf, len, &o, "fail_t\t%.17g\n", s->fail_t);
-        put(buf, len, &o, "fail_residual\t%.17g\n", s->fail_res);
+        lce_fmt_put(buf, len, &o, "fail_stage\t%s\n", s->fail_stage);
+        lce_fmt_put(buf, len, &o, "fail_t\t%.17g\n", s->fail_t);
+        lce_fmt_put(buf, len, &o, "fail_residual\t%.17g\n", s->fail_res);
         char adv[320];
         lce_split_advice(s, adv, sizeof adv);
-        put(buf, len, &o, "fail_advice\t%s\n", adv[0] ? adv : "none");
+        lce_fmt_put(buf, len, &o, "fail_advice\t%s\n", adv[0] ? adv : "none");
     }
     return o < len ? (int)o : -1;
 }

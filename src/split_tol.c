@@ -17,11 +17,11 @@
  * error model allows (choose_dt below); same policy: the scene's dt is a ceiling lowered
  * where the variant needs it, a dt set on the command line is taken (a warning if coarse). */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "heat.h"
+#include "output.h"
 #include "photochem.h"
 #include "rod.h"
 #include "split_impl.h"
@@ -122,18 +122,6 @@ static int nz_needed(const lce_params *p, double tol)
     return need;
 }
 
-#if defined(__GNUC__)
-__attribute__((format(printf, 4, 5)))
-#endif
-static void note(char *buf, size_t len, size_t *o, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(buf + *o, *o < len ? len - *o : 0, fmt, ap);
-    va_end(ap);
-    if (n > 0) *o += (size_t)n;
-}
-
 /* ---- the time step ---------------------------------------------------------------- */
 
 /* decay = on: the cis update of eq. (2) holds the layer intensity at the trapezoid of its
@@ -195,14 +183,14 @@ static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, cha
     char why[96];
     snprintf(why, sizeof why, "cis kinetics: Gamma J = %.3g /s, 1/tau = %.2g /s", gj, in->tau > 0.0 ? 1.0 / in->tau : 0.0);
     if (on_command_line(in, "dt") || in->dt <= need) {
-        note(buf, len, o, "; dt %g s as set (needs <= %.2g s: %s)", in->dt, need, why);
+        lce_fmt_put(buf, len, o, "; dt %g s as set (needs <= %.2g s: %s)", in->dt, need, why);
         if (in->dt > need && w)
             lce_warn_add(w, "dt = %g s is coarse for the cis kinetics (Gamma J = %.3g /s, decay = on): expect "
                             "up to ~%.0e %s (tol = %g); set dt <= %.2g s",
                          in->dt, gj, lce_split_dt_error(in, in->dt, theta_ch), unit, in->tol, need);
     } else {
         out->dt = need;
-        note(buf, len, o, "; dt %g -> %.2g s (%s)", in->dt, need, why);
+        lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (%s)", in->dt, need, why);
     }
     return LCE_OK;
 }
@@ -222,14 +210,14 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
     const int nzn = nz_needed(in, in->tol);
     snprintf(why, sizeof why, "h/d = %.3g", in->h / in->d);
     if (on_command_line(in, "n_z") || in->n_z >= nzn)
-        note(buf, len, &o, "n_z %d as set (needs %d: %s)", in->n_z, nzn, why);
+        lce_fmt_put(buf, len, &o, "n_z %d as set (needs %d: %s)", in->n_z, nzn, why);
     else {
         out->n_z = nzn;
-        note(buf, len, &o, "n_z %d -> %d (%s)", in->n_z, nzn, why);
+        lce_fmt_put(buf, len, &o, "n_z %d -> %d (%s)", in->n_z, nzn, why);
     }
     /* n_s: quasi-static clamped-free on a uniform mesh, from the method's order */
     if (in->inertia || in->bc != LCE_BC_CLAMPED_FREE || in->mesh_grade != 1.0) {
-        note(buf, len, &o, "; n_s %d as set (no error model: %s)", in->n_s,
+        lce_fmt_put(buf, len, &o, "; n_s %d as set (no error model: %s)", in->n_s,
              in->inertia ? "dynamics" : in->bc != LCE_BC_CLAMPED_FREE ? "clamped-clamped" : "graded mesh");
     } else {
         const int order = lce_rod_default_order(out);
@@ -239,21 +227,21 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
         if ((double)nsn * out->n_z > 4e6) nsn = (int)(4e6 / out->n_z);
         snprintf(why, sizeof why, "order %d, turning ~%.2g rad", order, th);
         if (on_command_line(in, "n_s") || in->n_s >= nsn) {
-            note(buf, len, &o, "; n_s %d as set (needs %d: %s)", in->n_s, nsn, why);
+            lce_fmt_put(buf, len, &o, "; n_s %d as set (needs %d: %s)", in->n_s, nsn, why);
             if (in->n_s < nsn && w)
                 lce_warn_add(w, "n_s = %d is coarse for the rod's order-%d method under a turning of ~%.2g "
                                 "rad: expect ~%.0e L on the tip (tol = %g); set n_s >= %d",
                              in->n_s, order, th, lce_split_ns_error(in->n_s, order, th), in->tol, nsn);
         } else {
             out->n_s = nsn;
-            note(buf, len, &o, "; n_s %d -> %d (%s)", in->n_s, nsn, why);
+            lce_fmt_put(buf, len, &o, "; n_s %d -> %d (%s)", in->n_s, nsn, why);
             /* Newton is order 2 with one cross-section per element as with two: one halves
              * the stages' work (bend with gravity, 4.5e-5 L: 257 M instructions at n_s = 27
              * with one, 334 M at 29 with two).  Only together with n_s: a run whose n_s is
              * fixed on the command line keeps its sections too. */
             if (order == 2 && in->quad_s == 2 && !on_command_line(in, "quad_s")) {
                 out->quad_s = 1;
-                note(buf, len, &o, "; quad_s 2 -> 1 (Newton: order 2 either way)");
+                lce_fmt_put(buf, len, &o, "; quad_s 2 -> 1 (Newton: order 2 either way)");
             }
         }
     }
