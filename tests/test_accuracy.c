@@ -11,6 +11,7 @@
 #include "heat.h"
 #include "photochem.h"
 #include "split.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 typedef table_t hist_t;
@@ -456,9 +457,5 @@ int main(void)
     tcase_add_test(tc, fast_cis_kinetics_get_their_step);
     tcase_add_test(tc, the_scene_defaults_keep_their_step);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

@@ -14,6 +14,7 @@
 #include "linalg.h"
 #include "mesh.h"
 #include "stability.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 /* Loop k over the allocations of lce_split_alloc for the scene (with one --set). */
@@ -269,9 +270,5 @@ int main(void)
     tcase_add_test(tc, scene_reading_and_mesh_check);
     tcase_add_test(tc, run_without_memory_for_output);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

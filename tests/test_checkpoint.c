@@ -14,6 +14,7 @@
 
 #include "checkpoint.h"
 #include "split_impl.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 static const char *const SCENES[] = {"photostress", "bend", "oscill"};
@@ -204,9 +205,5 @@ int main(void)
     tcase_add_test(tc, round_trip_and_next_steps);
     tcase_add_test(tc, damaged_files_refused);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "params.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 static char bin[PATH_MAX];      /* absolute path of the program */
@@ -537,9 +538,5 @@ static Suite *cli_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(cli_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(cli_suite());
 }

@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "split.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 static table_t TH, TS, TP;
@@ -260,9 +261,5 @@ int main(void)
     tcase_add_test(tc, history_columns_clamped_clamped_stress_and_energy);
     tcase_add_test(tc, history_energies_of_a_released_arc_under_gravity);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

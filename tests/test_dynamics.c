@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "lce_error.h"
+#include "util_check.h"
 #include "util_rod.h"
 #include "util_scene.h"
 
@@ -310,9 +311,5 @@ static Suite *dyn_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(dyn_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? 1 : 0;
+    return check_run(dyn_suite());
 }

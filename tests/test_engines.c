@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "util_check.h"
 #include "util_scene.h"
 
 static char bin[PATH_MAX], root[PATH_MAX], tmp[PATH_MAX];
@@ -390,9 +391,5 @@ int main(void)
     tcase_add_test(tc, missing_programs_named);
     tcase_add_test(tc, parallel_sigterm_then_resume);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(s);
 }

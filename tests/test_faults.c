@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "split.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 /* Rows of DIR/NAME (excluding the header); each must end in '\n' and have ncol fields.
@@ -496,9 +497,5 @@ int main(void)
     tcase_add_test(tc, run_recovers_from_split_failures_by_halving);
     tcase_add_test(tc, fixed_step_returns_to_dt_after_a_rejection);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

@@ -18,6 +18,7 @@
 
 #include "lce_error.h"
 #include "rod_impl.h"
+#include "util_check.h"
 #include "util_rod.h"
 #include "util_scene.h"
 
@@ -273,9 +274,5 @@ static Suite *ga_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(ga_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? 1 : 0;
+    return check_run(ga_suite());
 }

@@ -17,6 +17,7 @@
 #include "light.h"
 #include "mesh.h"
 #include "split.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 #define LCE_PI 3.14159265358979323846
@@ -680,9 +681,5 @@ int main(void)
     tcase_add_test(tc, large_initial_arc_in_the_dark_conserves_energy);
     tcase_add_test(tc, released_arc_has_its_energy_at_t0);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

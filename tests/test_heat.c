@@ -8,6 +8,7 @@
 
 #include "heat.h"
 #include "photochem.h"
+#include "util_check.h"
 
 static lce_params base(int n_z, lce_heat_model m)
 {
@@ -607,9 +608,5 @@ static Suite *heat_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(heat_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(heat_suite());
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include "light.h"
+#include "util_check.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -162,9 +163,5 @@ static Suite *light_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(light_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(light_suite());
 }

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "linalg.h"
+#include "util_check.h"
 
 /* deterministic pseudo-random numbers in [-0.5, 0.5) */
 static double rnd(unsigned *s)
@@ -167,9 +168,5 @@ static Suite *linalg_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(linalg_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(linalg_suite());
 }

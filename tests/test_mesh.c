@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "mesh.h"
+#include "util_check.h"
 
 START_TEST(uniform_and_graded)
 {
@@ -80,9 +81,5 @@ int main(void)
     tcase_add_test(tc, lit_edges_on_nodes);
     tcase_add_test(tc, tiny_meshes_stay_ordered);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(s);
 }

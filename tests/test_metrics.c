@@ -10,6 +10,7 @@
 
 #include "lce_error.h"
 #include "metrics.h"
+#include "util_check.h"
 
 #define NMAX 200000
 static double T[NMAX], Y[NMAX], WL[NMAX], WD[NMAX], EK[NMAX];
@@ -294,9 +295,5 @@ int main(void)
     tcase_add_test(tc, window_start);
     tcase_add_test(tc, observed_order);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(s);
 }

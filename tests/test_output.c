@@ -15,6 +15,7 @@
 
 #include "lce_error.h"
 #include "output.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 static char dir[256];
@@ -546,9 +547,5 @@ int main(void)
     tcase_add_test(tc, continued_tables);
     tcase_add_test(tc, fmt_g17_is_printf);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(s);
 }

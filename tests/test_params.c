@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "params.h"
+#include "util_check.h"
 
 #define NAME "t.scene"
 #define ERRLEN 1024
@@ -1008,9 +1009,5 @@ static Suite *params_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(params_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(params_suite());
 }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "photochem.h"
+#include "util_check.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -515,9 +516,5 @@ static Suite *photo_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(photo_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(photo_suite());
 }

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util_check.h"
 #include "util_scene.h"
 
 #define REF_FILE "tests/regress.sha256"
@@ -202,9 +203,5 @@ int main(void)
     tcase_add_test(tc, oscill_2s_identical);
     tcase_add_test(tc, oscill_rho1_2s_identical);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

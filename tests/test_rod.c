@@ -14,6 +14,7 @@
 #include "lce_error.h"
 #include "params.h"
 #include "rod.h"
+#include "util_check.h"
 #include "util_rod.h"
 
 #define NS 40
@@ -1012,9 +1013,5 @@ static Suite *rod_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(rod_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(rod_suite());
 }

@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "util_check.h"
 #include "util_scene.h"
 
 static char bin[PATH_MAX];
@@ -678,9 +679,5 @@ int main(void)
     tcase_add_test(tc, sigkill_then_continue);
     tcase_add_test(tc, continue_refusals);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "light.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 #define PI 3.14159265358979323846
@@ -565,9 +566,5 @@ static Suite *suite(void)
 
 int main(void)
 {
-    SRunner *r = srunner_create(suite());
-    srunner_run_all(r, CK_NORMAL);
-    int nf = srunner_ntests_failed(r);
-    srunner_free(r);
-    return nf ? 1 : 0;
+    return check_run(suite());
 }

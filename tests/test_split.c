@@ -12,6 +12,7 @@
 
 #include "light.h"
 #include "split.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 /* ---- photostress: saturation stress ------------------------------------------------ */
@@ -477,9 +478,5 @@ int main(void)
     tcase_add_test(tc, defaults_are_converged_photostress);
     tcase_add_test(tc, defaults_are_converged_oscill);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }

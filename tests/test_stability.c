@@ -19,6 +19,7 @@
 #include "photochem.h"
 #include "rod_impl.h"
 #include "stability_impl.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 #define PI 3.14159265358979323846
@@ -607,9 +608,5 @@ Suite *stability_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(stability_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(stability_suite());
 }

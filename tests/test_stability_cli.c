@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "util_check.h"
 #include "util_scene.h"
 
 static char bin[PATH_MAX], root[PATH_MAX], tmp[PATH_MAX];
@@ -148,9 +149,5 @@ int main(void)
     tcase_add_test(tc, test_refusals);
     tcase_add_test(tc, test_analysis_and_find);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(s);
 }

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "metrics.h"
+#include "util_check.h"
 #include "util_scene.h"
 #include "util_stab.h"
 
@@ -354,9 +355,5 @@ Suite *stability_runs_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(stability_runs_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(stability_runs_suite());
 }

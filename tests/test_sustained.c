@@ -14,6 +14,7 @@
 
 #include "metrics.h"
 #include "output.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 #define T_RUN 12.0      /* [s]: the cycle is reached by ~8 s (docs/sustained.md) */
@@ -182,9 +183,5 @@ static Suite *suite(void)
 
 int main(void)
 {
-    SRunner *r = srunner_create(suite());
-    srunner_run_all(r, CK_NORMAL);
-    int nf = srunner_ntests_failed(r);
-    srunner_free(r);
-    return nf ? 1 : 0;
+    return check_run(suite());
 }

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "sweep.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 static void nap_ms(int ms)
@@ -331,9 +332,5 @@ int main(void)
     tcase_add_test(tb, serial_resume_and_failure);
     tcase_add_test(tb, sigterm_interrupts_a_point);
     suite_add_tcase(s, tb);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(s);
 }

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "output.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 #define M_PI 3.14159265358979323846
@@ -262,9 +263,5 @@ int main(void)
     tcase_add_test(tc, quasi_static_runs_have_no_metrics);
     tcase_add_test(tc, history_read_back_gives_the_same_metrics);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }
