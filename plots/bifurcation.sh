@@ -1,5 +1,5 @@
 #!/bin/sh
-# bifurcation.sh -- the bifurcation diagram from a sweep of data/bifurcation.sweep: for
+# bifurcation.sh -- the bifurcation diagram from a sweep over J (data/bifurcation*.sweep): for
 # every point the envelope of the tip (half the range of tip y in 2-s windows), its final
 # amplitude (the last 10 s), its growth rate at the end, and the saturation law of the
 # envelope: with sigma of the analysis (`lcebeam stability` at the point's J),
@@ -10,12 +10,22 @@
 # above J_c.  Each point's own scene is rebuilt from its summary.tsv (every key in
 # force), so the script serves any sweep over J of a dynamic scene.  Writes
 # DIR/bifurcation.tsv, DIR/envelope_*.tsv and the figure OUT; prints a summary.
-# usage: plots/bifurcation.sh DIR [OUT] [BIN]  (DIR: the sweep's folder; OUT default
-#        plots/bifurcation.png; FITREL=0.15 in the environment: the figure's fit, and a
-#        second beta printed, only over J < J_c (1 + FITREL))
+# usage: plots/bifurcation.sh DIR [OUT] [BIN]
+#   DIR  the sweep's folder (its points name their scene: there is no scene argument)
+#   OUT  the figure to write, a .png; default plots/bifurcation.png, the committed figure
+#        of data/bifurcation_sustained.sweep (docs/stability.md names the others)
+#   BIN  the program, default bin/lcebeam
+#   FITREL=0.15 in the environment: the figure's fit, and a second beta printed, only
+#   over J < J_c (1 + FITREL).  Not run by `make plots` (the sweeps take minutes).
 set -eu
+usage() { echo "usage: plots/bifurcation.sh DIR [OUT.png] [BIN]" >&2; exit 2; }
+[ $# -ge 1 ] && [ $# -le 3 ] || usage
 DIR=$1
 OUT=${2:-plots/bifurcation.png}
+case $OUT in
+*.png) ;;
+*) echo "bifurcation.sh: OUT is the figure to write (a .png), not '$OUT'" >&2; usage ;;
+esac
 BIN=${3:-bin/lcebeam}
 export OPENBLAS_NUM_THREADS=1
 KEYS=$("$BIN" params data/oscill.scene | awk '!/^#/ && NF {print $1}')
