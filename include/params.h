@@ -124,6 +124,10 @@ int lce_params_key_info(int i, lce_key_info *info);
 /* The key nearest to name[0..len) by edit distance (case ignored), if it is a likely slip
  * (1 edit for names under 4 characters, else 2); NULL otherwise. */
 const char *lce_params_suggest(const char *name, size_t len);
+/* At most 40 bytes of s[0..len) into out (outlen bytes, NUL-terminated), non-printables
+ * escaped as \xNN and a longer text cut with "...": a key or value quoted in a one-line
+ * message (the scene and sweep parsers). */
+void lce_params_quote(char *out, size_t outlen, const char *s, size_t len);
 
 /* Warnings on settings that are legal but have no effect or look wrong (lce_warn.h),
  * appended to w. */

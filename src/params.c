@@ -203,8 +203,8 @@ const char *lce_params_suggest(const char *name, size_t len)
     return best >= 0 && bd <= limit && bd < (int)len ? KEYS[best].name : NULL;
 }
 
-/* Quote at most 40 bytes of s[0..len) for a one-line message: non-printables escaped. */
-static void quote(char *out, size_t outlen, const char *s, size_t len)
+/* params.h: a key or value quoted for a one-line message. */
+void lce_params_quote(char *out, size_t outlen, const char *s, size_t len)
 {
     size_t o = 0;
     for (size_t i = 0; i < len && o + 5 < outlen; i++) {
@@ -227,7 +227,7 @@ static int fail(const where_t *w, const char *key, size_t keylen, const char *fm
 {
     char q[200], reason[300];
     va_list ap;
-    quote(q, sizeof q, key, keylen);
+    lce_params_quote(q, sizeof q, key, keylen);
     va_start(ap, fmt);
     vsnprintf(reason, sizeof reason, fmt, ap);
     va_end(ap);
@@ -263,7 +263,7 @@ static int set_value(lce_params *p, int k, const char *v, size_t vlen, const whe
     size_t nlen = strlen(key->name);
     char buf[128], q[200], rng[120];
     if (vlen == 0) return fail(w, key->name, nlen, "missing value");
-    quote(q, sizeof q, v, vlen);
+    lce_params_quote(q, sizeof q, v, vlen);
     if (key->kind == K_ENUM || key->kind == K_BOOL) {
         for (int i = 0; key->words[i]; i++)
             if (strlen(key->words[i]) == vlen && memcmp(key->words[i], v, vlen) == 0) {

@@ -17,19 +17,6 @@
 #define MAX_SPEC_BYTES (16L << 20)
 #define MAX_ITEM 200          /* bytes of one value (the scene table takes 127) */
 
-/* At most 40 bytes of s[0..len), non-printables escaped, for a one-line message. */
-static void quote(char *out, size_t outlen, const char *s, size_t len)
-{
-    size_t o = 0;
-    for (size_t i = 0; i < len && o + 5 < outlen; i++) {
-        unsigned char c = (unsigned char)s[i];
-        if (i >= 40) { o += (size_t)snprintf(out + o, outlen - o, "..."); break; }
-        if (c >= 32 && c < 127) out[o++] = (char)c;
-        else o += (size_t)snprintf(out + o, outlen - o, "\\x%02x", c);
-    }
-    out[o < outlen ? o : outlen - 1] = '\0';
-}
-
 /* "SPEC:LINE: key 'k': reason" (or "SPEC:LINE: reason" without a key). */
 static int fail(const lce_sweep_spec *s, int line, const char *key, size_t klen, char *err,
                 size_t errlen, const char *fmt, ...)
@@ -41,7 +28,7 @@ static int fail(const lce_sweep_spec *s, int line, const char *key, size_t klen,
     va_end(ap);
     if (!err || !errlen) return LCE_EPARSE;
     if (key) {
-        quote(q, sizeof q, key, klen);
+        lce_params_quote(q, sizeof q, key, klen);
         snprintf(err, errlen, "%s:%d: key '%s': %s", s->file, line, q, reason);
     } else {
         snprintf(err, errlen, "%s:%d: %s", s->file, line, reason);
