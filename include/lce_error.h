@@ -2,6 +2,8 @@
 #ifndef LCE_ERROR_H
 #define LCE_ERROR_H
 
+#include <stddef.h>
+
 enum {
     LCE_OK = 0,
     LCE_ENOMEM = -1,   /* allocation failed */
@@ -19,5 +21,9 @@ enum {
 };
 
 const char *lce_strerror(int code);
+
+/* The message of a failure, printf(fmt, ...), into the caller's buffer err (errlen bytes,
+ * cut and NUL-terminated); nothing when err is NULL or errlen is 0. */
+void lce_errmsg(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 #endif

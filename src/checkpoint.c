@@ -2,7 +2,6 @@
 #include "checkpoint.h"
 
 #include <errno.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,16 +19,6 @@
 #define HEADER 40
 #define PARAMS_MAX 16384
 #define META_MAX 2048
-
-static void say(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void say(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* ---- writing: the same byte stream twice, to count and hash it, then to write it ---- */
 
@@ -154,30 +143,30 @@ static int parse(lce_ckpt *c, const char *path, char *err, size_t errlen)
     const unsigned char *b = c->buf;
     uint32_t ver, bom, nrec;
     uint64_t plen, hash, hh = 14695981039346656037ull;
-    if (c->len < HEADER || memcmp(b, MAGIC, 8)) { say(err, errlen, "%s: not an lcebeam checkpoint", path); return -1; }
+    if (c->len < HEADER || memcmp(b, MAGIC, 8)) { lce_errmsg(err, errlen, "%s: not an lcebeam checkpoint", path); return -1; }
     memcpy(&ver, b + 8, 4);
     memcpy(&bom, b + 12, 4);
     memcpy(&nrec, b + 20, 4);
     memcpy(&plen, b + 24, 8);
     memcpy(&hash, b + 32, 8);
-    if (ver != FORMAT) { say(err, errlen, "%s: checkpoint format %u, this program reads %u", path, ver, FORMAT); return -1; }
+    if (ver != FORMAT) { lce_errmsg(err, errlen, "%s: checkpoint format %u, this program reads %u", path, ver, FORMAT); return -1; }
     if (bom != BOM || b[16] != sizeof(int) || b[17] != sizeof(long) || b[18] != sizeof(double) || b[19]) {
-        say(err, errlen, "%s: checkpoint of another machine type (byte order or sizes)", path);
+        lce_errmsg(err, errlen, "%s: checkpoint of another machine type (byte order or sizes)", path);
         return -1;
     }
     if (plen != c->len - HEADER) {
-        say(err, errlen, "%s: checkpoint truncated or padded (%zu payload bytes, header says %llu)", path,
+        lce_errmsg(err, errlen, "%s: checkpoint truncated or padded (%zu payload bytes, header says %llu)", path,
             c->len - HEADER, (unsigned long long)plen);
         return -1;
     }
     if (nrec > plen / 11) {   /* a record is at least 11 bytes */
-        say(err, errlen, "%s: checkpoint header damaged (%u records in %llu bytes)", path, nrec, (unsigned long long)plen);
+        lce_errmsg(err, errlen, "%s: checkpoint header damaged (%u records in %llu bytes)", path, nrec, (unsigned long long)plen);
         return -1;
     }
     for (size_t i = HEADER; i < c->len; i++) hh = (hh ^ b[i]) * 1099511628211ull;
-    if (hh != hash) { say(err, errlen, "%s: checkpoint checksum mismatch (the file is corrupt)", path); return -1; }
+    if (hh != hash) { lce_errmsg(err, errlen, "%s: checkpoint checksum mismatch (the file is corrupt)", path); return -1; }
     c->r = lce_calloc(nrec ? nrec : 1, sizeof *c->r);
-    if (!c->r) { say(err, errlen, "%s: out of memory", path); return -1; }
+    if (!c->r) { lce_errmsg(err, errlen, "%s: out of memory", path); return -1; }
     size_t o = HEADER;
     for (uint32_t i = 0; i < nrec; i++) {
         rec *r = &c->r[i];
@@ -201,7 +190,7 @@ static int parse(lce_ckpt *c, const char *path, char *err, size_t errlen)
     if (o != c->len) goto bad;
     return 0;
 bad:
-    say(err, errlen, "%s: checkpoint records malformed", path);
+    lce_errmsg(err, errlen, "%s: checkpoint records malformed", path);
     return -1;
 }
 
@@ -210,11 +199,11 @@ static int parse_meta(lce_ckpt *c, const char *path, char *err, size_t errlen)
 {
     const rec *m = find(c, "ckpt.meta"), *p = find(c, "ckpt.params");
     if (!m || !p || m->type != 'c' || p->type != 'c' || m->count >= META_MAX) {
-        say(err, errlen, "%s: checkpoint lacks its parameters or meta data", path);
+        lce_errmsg(err, errlen, "%s: checkpoint lacks its parameters or meta data", path);
         return -1;
     }
     c->params = lce_calloc((size_t)p->count + 1, 1);
-    if (!c->params) { say(err, errlen, "%s: out of memory", path); return -1; }
+    if (!c->params) { lce_errmsg(err, errlen, "%s: out of memory", path); return -1; }
     memcpy(c->params, p->data, (size_t)p->count);
     char text[META_MAX];
     memcpy(text, m->data, (size_t)m->count);
@@ -233,7 +222,7 @@ static int parse_meta(lce_ckpt *c, const char *path, char *err, size_t errlen)
                  sscanf(v, "%31s %lld", mt->tab[mt->ntab], &mt->tab_bytes[mt->ntab]) == 2)
             mt->ntab++;
     }
-    if (!have_t) { say(err, errlen, "%s: checkpoint meta data without its time", path); return -1; }
+    if (!have_t) { lce_errmsg(err, errlen, "%s: checkpoint meta data without its time", path); return -1; }
     return 0;
 }
 
@@ -241,11 +230,11 @@ int lce_ckpt_read(lce_ckpt **out, const char *path, char *err, size_t errlen)
 {
     *out = NULL;
     FILE *f = fopen(path, "rb");
-    if (!f) { say(err, errlen, "%s: cannot open: %s", path, strerror(errno)); return LCE_EIO; }
+    if (!f) { lce_errmsg(err, errlen, "%s: cannot open: %s", path, strerror(errno)); return LCE_EIO; }
     struct stat sb;
     if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size > (off_t)1 << 34) {
         fclose(f);
-        say(err, errlen, "%s: not a regular file of a sane size", path);
+        lce_errmsg(err, errlen, "%s: not a regular file of a sane size", path);
         return LCE_EPARSE;
     }
     lce_ckpt *c = lce_calloc(1, sizeof *c);
@@ -253,13 +242,13 @@ int lce_ckpt_read(lce_ckpt **out, const char *path, char *err, size_t errlen)
     if (!c || !c->buf) {
         fclose(f);
         lce_ckpt_free(c);
-        say(err, errlen, "%s: out of memory", path);
+        lce_errmsg(err, errlen, "%s: out of memory", path);
         return LCE_ENOMEM;
     }
     c->len = fread(c->buf, 1, (size_t)sb.st_size, f);
     int rerr = ferror(f) || c->len != (size_t)sb.st_size;
     fclose(f);
-    if (rerr) { lce_ckpt_free(c); say(err, errlen, "%s: cannot read", path); return LCE_EIO; }
+    if (rerr) { lce_ckpt_free(c); lce_errmsg(err, errlen, "%s: cannot read", path); return LCE_EIO; }
     if (parse(c, path, err, errlen) != 0 || parse_meta(c, path, err, errlen) != 0) {
         lce_ckpt_free(c);
         return LCE_EPARSE;
@@ -276,9 +265,9 @@ int lce_ckpt_restore(const lce_ckpt *c, lce_state *st, char *err, size_t errlen)
         rec *r = NULL;
         for (int j = 0; j < c->nrec && !r; j++)
             if (!strcmp(c->r[j].name, v->name)) r = &c->r[j];
-        if (!r) { say(err, errlen, "the checkpoint has no '%s' (written by another version?)", v->name); return LCE_EPARSE; }
+        if (!r) { lce_errmsg(err, errlen, "the checkpoint has no '%s' (written by another version?)", v->name); return LCE_EPARSE; }
         if (r->type != v->type || r->count != v->n) {
-            say(err, errlen, "'%s' in the checkpoint has %llu values of type %c, the run %zu of type %c", v->name,
+            lce_errmsg(err, errlen, "'%s' in the checkpoint has %llu values of type %c, the run %zu of type %c", v->name,
                 (unsigned long long)r->count, r->type, v->n, v->type);
             return LCE_EPARSE;
         }
@@ -287,7 +276,7 @@ int lce_ckpt_restore(const lce_ckpt *c, lce_state *st, char *err, size_t errlen)
     }
     for (int i = 0; i < c->nrec; i++)
         if (!c->r[i].used) {
-            say(err, errlen, "the checkpoint holds '%s', which this run does not have", c->r[i].name);
+            lce_errmsg(err, errlen, "the checkpoint holds '%s', which this run does not have", c->r[i].name);
             return LCE_EPARSE;
         }
     return LCE_OK;

@@ -1,5 +1,8 @@
-/* lce_error.c -- text for the status codes of lce_error.h. */
+/* lce_error.c -- text for the status codes of lce_error.h, and a failure's message. */
 #include "lce_error.h"
+
+#include <stdarg.h>
+#include <stdio.h>
 
 const char *lce_strerror(int code)
 {
@@ -19,4 +22,13 @@ const char *lce_strerror(int code)
     case LCE_EEXIST: return "output folder holds a complete run";
     default: return "unknown error";
     }
+}
+
+void lce_errmsg(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (!err || !errlen) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
 }

@@ -8,7 +8,6 @@
 #include <fcntl.h>
 #include <math.h>
 #include <signal.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,16 +20,6 @@
 #include "lce_error.h"
 
 const char *lce_out_error(const lce_out *o) { return o->why[0] ? o->why : NULL; }
-
-static void say(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void say(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 int lce_mkdir_p(const char *dir)
 {
@@ -129,10 +118,10 @@ static void lock_holder(int fd, char *who, size_t len)
 static int take_lock(lce_out *o, char *err, size_t errlen)
 {
     char p[4200];
-    if (!out_join(p, sizeof p, o->dir, LOCK_NAME)) { say(err, errlen, "%s: path too long", o->dir); return LCE_EIO; }
+    if (!out_join(p, sizeof p, o->dir, LOCK_NAME)) { lce_errmsg(err, errlen, "%s: path too long", o->dir); return LCE_EIO; }
     o->lock_fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (o->lock_fd < 0) {
-        say(err, errlen, "%s: cannot create the lock file %s: %s", o->dir, LOCK_NAME, strerror(errno));
+        lce_errmsg(err, errlen, "%s: cannot create the lock file %s: %s", o->dir, LOCK_NAME, strerror(errno));
         return LCE_EIO;
     }
     while (flock(o->lock_fd, LOCK_EX | LOCK_NB) != 0) {
@@ -140,10 +129,10 @@ static int take_lock(lce_out *o, char *err, size_t errlen)
         if (errno == EWOULDBLOCK) {
             char who[160];
             lock_holder(o->lock_fd, who, sizeof who);
-            say(err, errlen, "%s: in use by another lcebeam run (%s); nothing was changed", o->dir, who);
+            lce_errmsg(err, errlen, "%s: in use by another lcebeam run (%s); nothing was changed", o->dir, who);
             return LCE_EBUSY;
         }
-        say(err, errlen, "%s: cannot lock %s: %s", o->dir, LOCK_NAME, strerror(errno));
+        lce_errmsg(err, errlen, "%s: cannot lock %s: %s", o->dir, LOCK_NAME, strerror(errno));
         return LCE_EIO;
     }
     return LCE_OK;
@@ -167,7 +156,7 @@ int out_plain_name(const char *s)
 static int journal_run(const char *dir, const char *text, char *err, size_t errlen)
 {
     if (strncmp(text, "lcebeam commit 1\n", 17) != 0 || !strstr(text, "\nend\n")) {
-        say(err, errlen, "%s: %s is not a complete commit journal; remove it by hand", dir, JOURNAL_NAME);
+        lce_errmsg(err, errlen, "%s: %s is not a complete commit journal; remove it by hand", dir, JOURNAL_NAME);
         return LCE_EIO;
     }
     const char *line = text;
@@ -180,17 +169,17 @@ static int journal_run(const char *dir, const char *text, char *err, size_t errl
         if (n == 2 && !strcmp(op, "run_id")) continue;
         if (n == 2 && !strcmp(op, "remove") && out_plain_name(a)) {
             if (!out_join(pa, sizeof pa, dir, a) || (unlink(pa) != 0 && errno != ENOENT)) {
-                say(err, errlen, "%s: cannot remove %s: %s", dir, a, strerror(errno));
+                lce_errmsg(err, errlen, "%s: cannot remove %s: %s", dir, a, strerror(errno));
                 return LCE_EIO;
             }
         } else if (n == 3 && !strcmp(op, "rename") && out_plain_name(a) && out_plain_name(b)) {
             if (!out_join(pa, sizeof pa, dir, a) || !out_join(pb, sizeof pb, dir, b)) return LCE_EIO;
             if (rename(pa, pb) != 0 && !(errno == ENOENT && is_file(dir, b))) {
-                say(err, errlen, "%s: cannot rename %s to %s: %s", dir, a, b, strerror(errno));
+                lce_errmsg(err, errlen, "%s: cannot rename %s to %s: %s", dir, a, b, strerror(errno));
                 return LCE_EIO;
             }
         } else {
-            say(err, errlen, "%s: bad line in %s; remove it by hand", dir, JOURNAL_NAME);
+            lce_errmsg(err, errlen, "%s: bad line in %s; remove it by hand", dir, JOURNAL_NAME);
             return LCE_EIO;
         }
     }
@@ -198,7 +187,7 @@ static int journal_run(const char *dir, const char *text, char *err, size_t errl
     out_join(jp, sizeof jp, dir, JOURNAL_NAME);
     fsync_path(dir, 1);
     if (unlink(jp) != 0) {
-        say(err, errlen, "%s: cannot remove %s: %s", dir, JOURNAL_NAME, strerror(errno));
+        lce_errmsg(err, errlen, "%s: cannot remove %s: %s", dir, JOURNAL_NAME, strerror(errno));
         return LCE_EIO;
     }
     fsync_path(dir, 1);
@@ -287,7 +276,7 @@ static int kept_for_resume(const lce_out *o, const char *file)
 static int remove_stale(const lce_out *o, char *err, size_t errlen)
 {
     DIR *d = opendir(o->dir);
-    if (!d) { say(err, errlen, "%s: cannot read the folder: %s", o->dir, strerror(errno)); return LCE_EIO; }
+    if (!d) { lce_errmsg(err, errlen, "%s: cannot read the folder: %s", o->dir, strerror(errno)); return LCE_EIO; }
     struct dirent *e;
     int rc = LCE_OK;
     while ((e = readdir(d))) {
@@ -297,7 +286,7 @@ static int remove_stale(const lce_out *o, char *err, size_t errlen)
         struct stat st;
         if (lstat(p, &st) != 0 || !S_ISREG(st.st_mode)) continue; /* the run's open fails */
         if (unlink(p) != 0) {
-            say(err, errlen, "%s: cannot remove the stale %s: %s", o->dir, e->d_name, strerror(errno));
+            lce_errmsg(err, errlen, "%s: cannot remove the stale %s: %s", o->dir, e->d_name, strerror(errno));
             rc = LCE_EIO;
             break;
         }
@@ -328,15 +317,15 @@ int lce_out_open(lce_out **out, const char *dir, const lce_out_opts *opts, char 
 {
     *out = NULL;
     if (!dir || !*dir || strlen(dir) >= sizeof ((lce_out *)0)->dir - 64) {
-        say(err, errlen, "%s: output folder name empty or too long", dir ? dir : "(null)");
+        lce_errmsg(err, errlen, "%s: output folder name empty or too long", dir ? dir : "(null)");
         return LCE_EIO;
     }
     if (lce_mkdir_p(dir) != LCE_OK) {
-        say(err, errlen, "%s: cannot create the output folder: %s", dir, strerror(errno));
+        lce_errmsg(err, errlen, "%s: cannot create the output folder: %s", dir, strerror(errno));
         return LCE_EIO;
     }
     lce_out *o = lce_calloc(1, sizeof *o);
-    if (!o) { say(err, errlen, "%s: out of memory", dir); return LCE_ENOMEM; }
+    if (!o) { lce_errmsg(err, errlen, "%s: out of memory", dir); return LCE_ENOMEM; }
     snprintf(o->dir, sizeof o->dir, "%s", dir);
     o->lock_fd = -1;
     if (opts && opts->resume) {
@@ -356,7 +345,7 @@ int lce_out_open(lce_out **out, const char *dir, const lce_out_opts *opts, char 
     if (rc == LCE_OK && (is_file(dir, SUMMARY ".tsv") || is_file(dir, "history.tsv"))) {
         old_files(o, old_id, sizeof old_id);
         if (!(opts && opts->force)) {
-            say(err, errlen, "%s: holds a complete run (%s); --force replaces it once the new run "
+            lce_errmsg(err, errlen, "%s: holds a complete run (%s); --force replaces it once the new run "
                 "completes, or choose another --out", dir, old_id);
             rc = LCE_EEXIST;
         }
@@ -444,7 +433,7 @@ int lce_out_finish(lce_out *o, const char *summary, int complete, char *err, siz
     out_add_name(o->files, &o->nfiles, SUMMARY ".tsv");
     size_t n = strlen(summary);
     char *text = lce_calloc(n + 32 + (size_t)LCE_OUT_MAXFILES * MAXNAME, 1);
-    if (!text) { say(err, errlen, "%s: out of memory", o->dir); return LCE_EIO; }
+    if (!text) { lce_errmsg(err, errlen, "%s: out of memory", o->dir); return LCE_EIO; }
     memcpy(text, summary, n);
     memcpy(text + n, "files\t", 6);
     n += 6;
@@ -453,7 +442,7 @@ int lce_out_finish(lce_out *o, const char *summary, int complete, char *err, siz
     int rc = put_file(o->dir, SUMMARY ".partial.tsv", text, complete);
     lce_free(text);
     if (rc != 0) {
-        say(err, errlen, "%s: cannot write " SUMMARY ".partial.tsv: %s", o->dir, strerror(errno));
+        lce_errmsg(err, errlen, "%s: cannot write " SUMMARY ".partial.tsv: %s", o->dir, strerror(errno));
         return LCE_EIO;
     }
     if (!complete) return LCE_OK;
@@ -463,14 +452,14 @@ int lce_out_finish(lce_out *o, const char *summary, int complete, char *err, siz
         const char *f = o->files[i], *dot = strrchr(f, '.');
         snprintf(p, sizeof p, "%s/%.*s.partial%s", o->dir, (int)(dot - f), f, dot);
         if (fsync_path(p, 0) != 0) {
-            say(err, errlen, "%s: cannot sync %s: %s", o->dir, p, strerror(errno));
+            lce_errmsg(err, errlen, "%s: cannot sync %s: %s", o->dir, p, strerror(errno));
             return LCE_EIO;
         }
     }
     char j[8192];
     if (journal_text(o, j, sizeof j) != 0 || put_file(o->dir, JOURNAL_NAME, j, 1) != 0 ||
         fsync_path(o->dir, 1) != 0) {
-        say(err, errlen, "%s: cannot write the commit journal %s: %s", o->dir, JOURNAL_NAME, strerror(errno));
+        lce_errmsg(err, errlen, "%s: cannot write the commit journal %s: %s", o->dir, JOURNAL_NAME, strerror(errno));
         return LCE_EIO;
     }
     return journal_run(o->dir, j, err, errlen);
