@@ -11,6 +11,7 @@
 # variant, the reference settings and the source tree.  The same variant is also run
 # with decay = on (the one shortcut the program warns about and does not take itself),
 # so the table shows what remains of the error without it.
+# `oscill|J=1e4` is the oscill scene itself (its default J), listed with its three variants.
 # Targets (issue 11): bend max tip error over the 30 s <= 1e-4 L; photostress history
 # <= 1e-3 of saturation; oscill frequency <= 1e-3, amplitude <= 1 %.
 # Writes data/bench_variants.tsv and data/bench_variants.md.  One run each (a wall time
@@ -47,6 +48,7 @@ photostress|J=1000
 photostress|h_c=5
 photostress|h_c=25
 photostress|decay=on
+oscill|J=1e4
 oscill|J=5e3
 oscill|J=2e4
 oscill|alpha=1.2

@@ -9,13 +9,13 @@
 #      of every run summed;
 #   3. the onset frequency against the run just above the threshold (its last 20 s);
 #   4. the threshold on refined discretizations.
-# Scene: oscill with decay = on, tau = 1 s, damping = 0.5 1/s, alpha = 1.2 rad.
+# Scene: oscill on 16 elements with decay = on, tau = 1 s, damping = 0.5 1/s, alpha = 1.2 rad.
 # usage: plots/stability_check.sh [BIN] [DIR]      (defaults bin/lcebeam, build/stability_check)
 set -eu
 BIN=${1:-bin/lcebeam}
 DIR=${2:-build/stability_check}
 mkdir -p "$DIR"
-S="--set decay=on --set tau=1 --set damping=0.5 --set alpha=1.2"
+S="--set n_s=16 --set decay=on --set tau=1 --set damping=0.5 --set alpha=1.2"   # 16 elements: the mesh docs/stability.md quotes (oscill ships 20)
 export OPENBLAS_NUM_THREADS=1
 ucpu() { awk '/^USER/ {print $2 + $3}' "$1"; }   # user + sys seconds from time's output
 

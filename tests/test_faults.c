@@ -374,6 +374,7 @@ START_TEST(rod_failure_names_the_setting_that_cures_it)
      * capped at 4 times) and dt; the run with them passes that time. */
     lce_params p;
     load(&p, "oscill");
+    set(&p, "n_s=16");   /* the whip case is on 16 elements (the scene ships 20) */
     set(&p, "C_ch=0.2");
     set(&p, "rho_inf=1");
     set(&p, "t_end=1");

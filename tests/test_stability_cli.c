@@ -106,7 +106,8 @@ static const char *value(const char *file, const char *key)
 
 START_TEST(test_analysis_and_find)
 {
-    const char *set[] = {"--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
+    /* on 16 elements, the mesh docs/stability.md's numbers are measured on (oscill ships 20) */
+    const char *set[] = {"--set", "n_s=16", "--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
                          "--set", "J=1000", NULL};
     result r = run_stab(set);
     ck_assert_msg(r.status == 0, "exit %d: %s", r.status, r.err);
@@ -124,7 +125,7 @@ START_TEST(test_analysis_and_find)
     const double f = atof(value("summary.tsv", "leading_freq_Hz"));
     ck_assert_double_lt(fabs(f - 18.7156), 1e-3);
     /* --find: the critical J and its frequency */
-    const char *fnd[] = {"--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
+    const char *fnd[] = {"--set", "n_s=16", "--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
                          "--find", "J=100:1e5", "--force", NULL};
     r = run_stab(fnd);
     ck_assert_msg(r.status == 0, "exit %d: %s", r.status, r.err);
