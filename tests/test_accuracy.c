@@ -312,14 +312,25 @@ START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
 }
 END_TEST
 
-/* The time error alone: a variant as the program runs it against the same variant with
- * dt-refined steps (rtol = 1e-8, atol = 1e-12, dt = 2.5e-4 s for bend, 1e-3 s for
- * photostress; n_s, n_z as chosen for both): bend's tip [L], photostress's stress history
- * [of its last value].  The chosen (or set) dt into *dt, a "dt = ... is coarse" warning
- * into *warned. */
+/* The time error alone: a variant as the program runs it (into HA) against the same
+ * variant with dt-refined steps (ref_steps, into HB: rtol = 1e-8, atol = 1e-12, dt =
+ * 2.5e-4 s for bend, 1e-3 s for photostress; n_s, n_z as chosen for both): bend's tip [L],
+ * photostress's stress history [of its last value].  The chosen (or set) dt into *dt, a
+ * "dt = ... is coarse" warning into *warned. */
+static void ref_steps(const char *scene, const char *const *var)
+{
+    const char *ref[16];
+    int k = 0;
+    for (; var[k]; k++) ref[k] = var[k];
+    ref[k++] = strcmp(scene, "bend") ? "dt=1e-3" : "dt=2.5e-4";
+    ref[k++] = "rtol=1e-8";
+    ref[k++] = "atol=1e-12";
+    ref[k] = NULL;
+    run_hist(scene, ref, &HB, NULL);
+}
+
 static double time_error(const char *scene, const char *const *var, double *dt, int *warned)
 {
-    const int bend = !strcmp(scene, "bend");
     lce_split *s = NULL;
     run_hist(scene, var, &HA, &s);
     *dt = lce_split_params(s)->dt;
@@ -331,15 +342,7 @@ static double time_error(const char *scene, const char *const *var, double *dt, 
             fprintf(stderr, "  warning: %s\n", w->msg[i]);
         }
     lce_split_free(s);
-    const char *ref[16];
-    int k = 0;
-    for (; var[k]; k++) ref[k] = var[k];
-    ref[k++] = bend ? "dt=2.5e-4" : "dt=1e-3";
-    ref[k++] = "rtol=1e-8";
-    ref[k++] = "atol=1e-12";
-    ref[k] = NULL;
-    run_hist(scene, ref, &HB, NULL);
-    if (bend) return tip_diff(&HA, &HB, 5e-3, NULL);
+    if (!strcmp(scene, "bend")) return tip_diff(&HA, &HB, 5e-3, NULL);
     const int c = col(&HB, "stress");
     return col_diff(&HA, &HB, "stress") / fabs(HB.v[HB.n - 1][c]);
 }
@@ -363,6 +366,7 @@ START_TEST(fast_cis_kinetics_get_their_step)
         const char *const var[] = {v[i].a, v[i].b, v[i].c, NULL};
         double dt, dt_set;
         int warned, warned_set;
+        ref_steps(v[i].sc, var);
         double e = time_error(v[i].sc, var, &dt, &warned);
         const char *const var_set[] = {"dt=0.05", v[i].a, v[i].b, v[i].c, NULL};
         double e_set = time_error(v[i].sc, var_set, &dt_set, &warned_set);
