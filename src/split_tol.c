@@ -179,6 +179,7 @@ static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, cha
     if (!(kinetic_rate2(in) > 0.0)) return LCE_OK;
     if (theta_ch < 0.0 && in->bc == LCE_BC_CLAMPED_FREE && turning(out, &theta_ch) < 0.0) return LCE_ENOMEM;
     const double need = dt_needed(in, theta_ch, in->tol), gj = in->Gamma * in->J;
+    if (!isfinite(need)) return LCE_OK;   /* no light's curvature to err on */
     const char *unit = in->bc == LCE_BC_CLAMPED_FREE ? "L on the tip" : "of the saturation stress";
     char why[96];
     snprintf(why, sizeof why, "cis kinetics: Gamma J = %.3g /s, 1/tau = %.2g /s", gj, in->tau > 0.0 ? 1.0 / in->tau : 0.0);
