@@ -5,7 +5,7 @@
 #   make asan test                               the same under ASan + UBSan
 #   make regress-full                            full scenes' outputs bit-identical to the record
 #   make plot RUN=DIR                            the figures of one run, into DIR
-#   make bench | make bench-variants | make plots | make docs | make dist | make fuzz FUZZ_SECONDS=600 (each of two parsers)
+#   make bench | make bench-variants | make bench-scipy | make plots | make docs | make dist | make fuzz FUZZ_SECONDS=600 (each of two parsers)
 CC      ?= gcc
 PKGS    := lapacke openblas check
 # Recursive on purpose: evaluated after `deps` has installed pkg-config on a fresh machine.
@@ -44,7 +44,7 @@ CASE    ?= bend
 ARGS    ?=
 VERSION := $(shell cat VERSION)
 
-.PHONY: all deps deps-plots deps-sweep run test asan bench bench-variants plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
+.PHONY: all deps deps-plots deps-sweep deps-bench run test asan bench bench-variants bench-scipy plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
 all: $(BIN)
 
 # Install what a fresh Debian lacks: .ci/deps.sh asks dpkg-query for each package and,
@@ -55,6 +55,9 @@ deps:
 
 deps-plots:
 	@./.ci/deps.sh gnuplot-nox
+
+deps-bench:
+	@./.ci/deps.sh python3-numpy python3-scipy
 
 # The sweep engines' test (tests/test_engines.c) runs GNU parallel and a real single-node
 # Slurm (tests/slurm-cluster.sh starts and stops it).
@@ -143,6 +146,13 @@ bench: $(BIN)
 
 bench-variants: $(BIN)
 	OPENBLAS_NUM_THREADS=1 ./plots/bench_variants.sh $(BIN) $(VARIANT_SCENES)
+
+# The bend scene solved independently with SciPy (plots/scipy_bend.py) against the full
+# model, and the two timed side by side (data/bench_scipy.md; ~2 min; installs nothing:
+# make deps-bench).  PYTHON is Debian's, where deps-bench puts NumPy and SciPy.
+PYTHON  ?= /usr/bin/python3
+bench-scipy: $(BIN)
+	OPENBLAS_NUM_THREADS=1 ./plots/bench_scipy.sh $(BIN) $(PYTHON)
 
 # The paper's figures from fresh default runs in $(BUILD)/paper (never from out/).
 plots: $(BIN) | deps-plots
