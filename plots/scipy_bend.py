@@ -159,6 +159,8 @@ def main():
     ap.add_argument("--atol", type=float, default=1e-9, help="on n_c and T - T_0 [K]")
     ap.add_argument("--out", help="history file (t, tip_x, tip_y)")
     ap.add_argument("--ref", help="a history.tsv to compare with")
+    ap.add_argument("--setup-only", action="store_true",
+                    help="stop before the solve (an instruction-count baseline)")
     ap.add_argument("--ref-half", help="the same run at half the resolution: also compare"
                     " with the Richardson value ref + (ref - half)/3 (second order)")
     a = ap.parse_args()
@@ -168,6 +170,9 @@ def main():
     t_eval = np.arange(nout + 1) * p["dt_out"]
     t_eval[-1] = p["t_end"]
     y0 = np.zeros(m.nn + (a.ns + 1) * (a.nz - 1))
+    m.rhs(0.0, np.column_stack([y0, y0]))
+    if a.setup_only:
+        return
     t0 = time.perf_counter()
     sol = solve_ivp(m.rhs, (0.0, p["t_end"]), y0, method="Radau", t_eval=t_eval,
                     rtol=a.rtol, atol=a.atol, vectorized=True)
@@ -186,6 +191,7 @@ def main():
         compare("", sol.t, x - xr, y - yr, p["L"])
         if a.ref_half:
             _, xh, yh = read_history(a.ref_half, sol.t)
+            compare("half_", sol.t, x - xh, y - yh, p["L"])
             compare("richardson_", sol.t, x - xr - (xr - xh) / 3, y - yr - (yr - yh) / 3, p["L"])
 
 
