@@ -39,13 +39,15 @@ REF=$c/ref/history.tsv; HALF=$c/half/history.tsv
 
 # scipy NAME "ns nz rtol atol" [--ref ...]: one run, its printed lines on one line
 scipy() {
-  _n=$1; set -- $(echo $2 | tr _ ' ') "$3" "$4"
+  _n=$1
+  # shellcheck disable=SC2046
+  set -- $(echo "$2" | tr _ ' ') "$3" "$4"
   # shellcheck disable=SC2086
   "$PY" plots/scipy_bend.py --bin $BIN --ns $1 --nz $2 --rtol $3 --atol $4 \
     --out $OUT/$_n.tsv ${5:+--ref $5} ${6:+--ref-half $6} | tr '\n' ' '
 }
-mm() { sort -g $1 | awk 'NR == 1 {a = $1} {b = $1} END {printf "%.4g-%.4g", a, b}'; }
-field() { echo "$1" | awk -v k=$2 '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }'; }
+mm() { sort -g "$1" | awk 'NR == 1 {a = $1} {b = $1} END {printf "%.4g-%.4g", a, b}'; }
+field() { echo "$1" | awk -v k="$2" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }'; }
 
 {
   echo "Machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores, $(uname -sr); $("$PY" -c 'import numpy, scipy, sys; print("Python %s, NumPy %s, SciPy %s" % (sys.version.split()[0], numpy.__version__, scipy.__version__))'); OPENBLAS_NUM_THREADS=1."
@@ -86,7 +88,9 @@ field() { echo "$1" | awk -v k=$2 '{ for (i = 1; i < NF; i++) if ($i == k) { pri
     echo "| \`$(echo $sp | tr _ ' ')\` | $(field "$e" max_err_L) | $(field "$e" nfev) $(field "$e" njev) $(field "$e" nlu) | \`$ls\` | $el | $st | $ms | $ml | $(awk -v a=$ms -v b=$ml 'BEGIN { printf "%.3g", a / b }') | $(mm $OUT/ts) | $(mm $OUT/tl) |"
   done
   if [ "${BENCH_CALLGRIND:-1}" = 1 ]; then
-    sp=${PAIRS%%|*}; ls=$(echo ${PAIRS%% *} | sed 's/.*|//' | tr , ' '); set -- $(echo $sp | tr _ ' ')
+    sp=${PAIRS%%|*}; ls=$(echo "${PAIRS%% *}" | sed 's/.*|//' | tr , ' ')
+    # shellcheck disable=SC2046
+    set -- $(echo "$sp" | tr _ ' ')
     cg() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | awk '/Collected :/ {print $NF}'; }
     pa=$(cg "$PY" plots/scipy_bend.py --bin $BIN --ns $1 --nz $2 --rtol $3 --atol $4)
     pb=$(cg "$PY" plots/scipy_bend.py --bin $BIN --ns $1 --nz $2 --rtol $3 --atol $4 --setup-only)

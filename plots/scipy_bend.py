@@ -92,9 +92,9 @@ class Bend:
         self.P = -inv @ bc[:, ii]                 # faces = P u_interior + q
         self.q = inv @ np.array([-hc * g, hc * g])
         d2 = dz @ dz
-        kap = ka / (p["rho"] * p["c_s"])
-        self.K = kap * (d2[np.ix_(ii, ii)] + d2[:, ib][ii] @ self.P)
-        self.kq = kap * d2[:, ib][ii] @ self.q
+        diff = ka / (p["rho"] * p["c_s"])          # thermal diffusivity
+        self.K = diff * (d2[np.ix_(ii, ii)] + d2[:, ib][ii] @ self.P)
+        self.kq = diff * d2[:, ib][ii] @ self.q
         self.nn = (ns + 1) * (nz + 1)
 
     def fields(self, y):
