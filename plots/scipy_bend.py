@@ -20,11 +20,13 @@ solve_ivp(method='Radau')):
 
 Reads the scene's numbers from `lcebeam params SCENE` (so it follows the scene file and
 --set), writes a history (t, tip_x, tip_y) at every dt_out like history.tsv, prints the
-time of the solve_ivp call alone; --ref HISTORY prints max over the run |tip - ref|/L.
+time of the solve_ivp call alone; --ref HISTORY prints max over the run |tip - ref|/L
+(--ref-half HALF also against HALF and the Richardson value ref + (ref - half)/3).
+make bench-scipy (plots/bench_scipy.sh) runs it; Debian's python3-scipy (make deps-bench).
 
-  python3 plots/scipy_bend.py [--bin bin/lcebeam] [--scene data/bend.scene]
+  /usr/bin/python3 plots/scipy_bend.py [--bin bin/lcebeam] [--scene data/bend.scene]
       [--set k=v ...] [--ns 8] [--nz 8] [--rtol 1e-6] [--atol 1e-9] [--out FILE]
-      [--ref HISTORY]
+      [--ref HISTORY [--ref-half HISTORY]] [--setup-only]
 """
 import argparse
 import subprocess
