@@ -68,6 +68,7 @@ int lce_band_solve(lce_band *b, double *B, int nrhs, int ldb);
  *                        overwritten by M-orthonormal eigenvectors, M by its factor
  *   lce_dense_zshift     complex LU of A - s I (zgetrf), _zsolve solves with it (for
  *                        inverse iteration about a complex shift s)
+ *   lce_dense_zpencil    the same for the pencil: complex LU of A - s B (zgetrf)
  * Return 0, or LAPACK's info (> 0: singular, not converged, not positive definite;
  * < 0: bad argument, or a size beyond the object). */
 typedef struct {
@@ -77,7 +78,7 @@ typedef struct {
     int lwork;
     int *ipiv;
     double *tau;
-    void *z;                 /* complex n x n: the factors of A - s I */
+    void *z;                 /* complex n x n: the factors of A - s I (or A - s B) */
 } lce_dense;
 
 lce_dense *lce_dense_alloc(int n);
@@ -89,7 +90,9 @@ int lce_dense_chol_solve(int n, const double *A, double *B, int nrhs);
 int lce_dense_nullspace(lce_dense *d, int m, int n, const double *G, double *Z, double *rcond);
 int lce_dense_sygv(lce_dense *d, int n, double *K, double *M, double *w);
 int lce_dense_zshift(lce_dense *d, int n, const double *A, double sr, double si);
-/* x: n complex values as (re, im) pairs, overwritten by (A - s I)^{-1} x. */
+int lce_dense_zpencil(lce_dense *d, int n, const double *A, const double *B, double sr, double si);
+/* x: n complex values as (re, im) pairs, overwritten by (A - s I)^{-1} x (or (A - s B)^{-1} x
+ * after lce_dense_zpencil). */
 int lce_dense_zsolve(lce_dense *d, int n, double *x);
 
 #endif

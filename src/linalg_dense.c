@@ -125,6 +125,14 @@ int lce_dense_zshift(lce_dense *d, int n, const double *A, double sr, double si)
     return (int)LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, n, n, Z, n, d->ipiv);
 }
 
+int lce_dense_zpencil(lce_dense *d, int n, const double *A, const double *B, double sr, double si)
+{
+    if (n < 1 || n > d->n) return -1;
+    double complex *Z = d->z, s = sr + si * I;
+    for (size_t k = 0; k < (size_t)n * (size_t)n; k++) Z[k] = A[k] - s * B[k];
+    return (int)LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, n, n, Z, n, d->ipiv);
+}
+
 int lce_dense_zsolve(lce_dense *d, int n, double *x)
 {
     if (n < 1 || n > d->n) return -1;

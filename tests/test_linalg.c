@@ -136,6 +136,44 @@ END_TEST
 
 /* LCE_ASSERT (lce_assert.h) in LCE_CHECKS builds (make asan): an entry outside the band
  * aborts instead of writing into the neighbouring column; in other builds it is free. */
+/* The pencil's shifted LU (lce_dense_zpencil): for A = B diag(d), B an SPD tridiagonal, the
+ * generalized eigenvalues are d_k with eigenvectors e_k: (A - s B)^{-1} B e_k = e_k/(d_k - s)
+ * exactly, to round-off. */
+START_TEST(test_dense_zpencil)
+{
+    enum { n = 6 };
+    double A[n * n] = {0}, B[n * n] = {0}, x[2 * n], dd[n];
+    for (int i = 0; i < n; i++) {
+        dd[i] = -0.5 * (i + 1);
+        B[i + n * i] = 4.0;
+        if (i > 0) B[i + n * (i - 1)] = B[(i - 1) + n * i] = 1.0;
+    }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) A[i + n * j] = B[i + n * j] * dd[j];
+    lce_dense *d = lce_dense_alloc(n);
+    ck_assert_ptr_nonnull(d);
+    const double sr = -1.2, si = 0.7;
+    ck_assert_int_eq(lce_dense_zpencil(d, n, A, B, sr, si), 0);
+    double worst = 0.0;
+    for (int k = 0; k < n; k++) {
+        for (int i = 0; i < n; i++) {   /* B e_k */
+            x[2 * i] = B[i + n * k];
+            x[2 * i + 1] = 0.0;
+        }
+        ck_assert_int_eq(lce_dense_zsolve(d, n, x), 0);
+        const double dr = dd[k] - sr, di = -si, q = dr * dr + di * di;   /* 1/(d_k - s) */
+        for (int i = 0; i < n; i++) {
+            const double er = x[2 * i] - (i == k ? dr / q : 0.0), ei = x[2 * i + 1] - (i == k ? -di / q : 0.0);
+            worst = fmax(worst, hypot(er, ei));
+        }
+    }
+    fprintf(stderr, "dense pencil: (A - s B)^{-1} B e_k against e_k/(d_k - s): %.2e\n", worst);
+    ck_assert_double_lt(worst, 1e-14);
+    ck_assert_int_lt(lce_dense_zpencil(d, n + 1, A, B, sr, si), 0);
+    lce_dense_free(d);
+}
+END_TEST
+
 START_TEST(test_band_ref_outside_band)
 {
     lce_band *b = lce_band_alloc(10, 2, 1);
@@ -157,6 +195,7 @@ static Suite *linalg_suite(void)
     tcase_add_test(tc, test_band_equals_dgbtrs);
     tcase_add_test(tc, test_band_singular);
     tcase_add_test(tc, test_sptri_laplacian);
+    tcase_add_test(tc, test_dense_zpencil);
 #ifdef LCE_CHECKS
     tcase_add_test_raise_signal(tc, test_band_ref_outside_band, SIGABRT);
 #else
