@@ -48,8 +48,8 @@ void lce_stab_free(lce_stab *st)
     double *a[] = {st->S, st->lit, st->hd, st->he, st->hbw, st->sne, st->snk, st->ste, st->stk,
                    st->th, st->Js, st->nc, st->T, st->eb, st->ks, st->u, st->K, st->M, st->C,
                    st->D, st->cdir, st->Pn, st->Hn, st->PJ, st->HJ, st->dJ, st->Afull,
-                   st->Bfull, st->Z, st->Mr, st->Kr, st->Sred, st->omega, st->phi, st->work,
-                   st->work2};
+                   st->Bfull, st->Z, st->Mr, st->Kr, st->Sred, st->Ap, st->Bp, st->pcs, st->omega,
+                   st->phi, st->work, st->work2};
     for (size_t k = 0; k < sizeof a / sizeof *a; k++) lce_free(a[k]);
     lce_free(st->face);
     lce_free(st->odd);
@@ -150,6 +150,7 @@ static int alloc_systems(lce_stab *st)
 #define A(ptr, cnt) ok &= ((ptr) = lce_calloc((cnt), sizeof *(ptr))) != NULL
     A(st->Afull, nf * nf); A(st->Bfull, nf * nf); A(st->Z, nqf * my); A(st->Mr, my * my);
     A(st->Kr, my * my); A(st->Sred, m * m); A(st->omega, my); A(st->phi, my * my);
+    A(st->Ap, m * m); A(st->Bp, m * m); A(st->pcs, m);
     A(st->work, big * big + 4 * big); A(st->work2, big * big + 4 * big); A(st->modes, m);
 #undef A
     st->dn = lce_dense_alloc((int)big);
@@ -311,29 +312,38 @@ int lce_stab_eigen(lce_stab *st, int nvec, int npolish)
         }
         stab_describe(st, v, md->re, md->im, md);
     }
-    /* dgeev's backward error is relative to |S| (~ the fastest mode, omega_max^2 of the
-     * rotary and axial modes): the slow eigenvalues come out to ~1e-6 relative.  Inverse
-     * iteration about each of the leading ones (a shifted solve, backward stable there)
-     * polishes them to the accuracy of S itself (test_stability: 1e-7 against the full
-     * pencil).  They stay in the order of dgeev's real parts. */
+    /* dgeev's backward error is relative to |S| (~ omega_max^2 of the rotary and axial
+     * modes, through M_r^{-1}): the slow eigenvalues carry eps |S| / omega_1 (1e-6 relative
+     * on 16 elements, 1e-4 on 128 with Kelvin-Voigt damping).  Inverse iteration on the
+     * pencil about each of the leading ones (lce_stab_track) polishes them to the accuracy
+     * of K_r, C_r, M_r (to 1e-10 the full unreduced pencil's: docs/stability.md); accepted
+     * where it lands nearer to dgeev's value than half the distance to any other of them
+     * (the same eigenvalue).  They stay in the order of dgeev's real parts. */
     for (int i = 0; i < k && i < npolish; i++) {
         lce_stab_mode *md = &st->modes[i], pm;
         const double mag = sqrt(md->re * md->re + md->im * md->im), d = 1e-6 * (1.0 + mag);
-        if (lce_stab_track(st, md->re + d, md->im + d, &pm) == LCE_OK &&
-            sqrt(cabs2(pm.re - md->re, pm.im - md->im)) <= 1e-4 * (1.0 + mag))
-            *md = pm;
+        double gap = INFINITY;
+        for (int j = 0; j < m; j++) {
+            const double g = sqrt(cabs2(st->dn->wr[j] - md->re, st->dn->wi[j] - md->im));
+            if (g > 0.0) gap = fmin(gap, g);
+        }
+        if (lce_stab_track(st, md->re + d, md->im + d, &pm) != LCE_OK) continue;
+        const double moved = sqrt(cabs2(pm.re - md->re, pm.im - md->im));
+        if (moved <= 1e-2 * (1.0 + mag) && moved < 0.5 * gap) *md = pm;
     }
     st->n_modes = st->info.n_modes = k;
     return LCE_OK;
 }
 
-/* Inverse iteration on S - s I: x <- (S - s I)^{-1} x scaled by its largest entry; the
- * eigenvalue from the growth of that entry.  One refactor at the estimate if the first
- * shift converges slowly. */
+/* Inverse iteration on the pencil (stability_lin.c: B x' = A x, equilibrated; not on
+ * the explicit S, whose slow eigenvalues carry eps |S| / omega_1): x <- (A - s B)^{-1} B x
+ * scaled by its largest entry; the eigenvalue from the growth of that entry.  One
+ * refactor at the estimate if the first shift converges slowly.  The eigenvector leaves
+ * in work in the reduced unknowns (pcs .* x_p). */
 int lce_stab_track(lce_stab *st, double sr, double si, lce_stab_mode *out)
 {
     const int m = st->m;
-    double *x = st->work, lr = sr, li = si;
+    double *x = st->work, *bx = st->work + 2 * (size_t)m, lr = sr, li = si;
     for (int a = 0; a < m; a++) {   /* a fixed start touching every component */
         x[2 * a] = 1.0 + 0.01 * (a % 7);
         x[2 * a + 1] = 0.1 * (a % 3);
@@ -341,7 +351,7 @@ int lce_stab_track(lce_stab *st, double sr, double si, lce_stab_mode *out)
     int converged = 0;
     for (int fac = 0; fac < 3 && !converged; fac++) {
         const double s_r = fac ? lr : sr, s_i = fac ? li : si;
-        if (lce_dense_zshift(st->dn, m, st->Sred, s_r, s_i) != 0) return LCE_ELAPACK;
+        if (lce_dense_zpencil(st->dn, m, st->Ap, st->Bp, s_r, s_i) != 0) return LCE_ELAPACK;
         double prev_r = INFINITY, prev_i = INFINITY;
         for (int it = 0; it < 12; it++) {
             int k = 0;
@@ -353,7 +363,15 @@ int lce_stab_track(lce_stab *st, double sr, double si, lce_stab_mode *out)
                 x[2 * a] = (r * xr + i * xi) / xx;
                 x[2 * a + 1] = (i * xr - r * xi) / xx;
             }
-            if (lce_dense_zsolve(st->dn, m, x) != 0) return LCE_ELAPACK;
+            for (int a = 0; a < m; a++) bx[2 * a] = bx[2 * a + 1] = 0.0;
+            for (int b = 0; b < m; b++)   /* B x */
+                for (int a = 0; a < m; a++) {
+                    const double v = st->Bp[a + (size_t)m * b];
+                    bx[2 * a] += v * x[2 * b];
+                    bx[2 * a + 1] += v * x[2 * b + 1];
+                }
+            if (lce_dense_zsolve(st->dn, m, bx) != 0) return LCE_ELAPACK;
+            memcpy(x, bx, 2 * (size_t)m * sizeof *x);
             const double mr = x[2 * k], mi = x[2 * k + 1], mm = cabs2(mr, mi);
             if (!(mm > 0.0) || !isfinite(mm)) return LCE_ENEWTON;
             lr = s_r + mr / mm;     /* s + 1/mu */
@@ -365,9 +383,11 @@ int lce_stab_track(lce_stab *st, double sr, double si, lce_stab_mode *out)
         }
     }
     if (!converged) return LCE_ENEWTON;
-    /* the eigenvector: x already; the pair's upper member */
-    if (li < 0.0)
-        for (int a = 0; a < m; a++) x[2 * a + 1] = -x[2 * a + 1];
+    /* the eigenvector in the reduced unknowns; the pair's upper member */
+    for (int a = 0; a < m; a++) {
+        x[2 * a] *= st->pcs[a];
+        x[2 * a + 1] *= li < 0.0 ? -st->pcs[a] : st->pcs[a];
+    }
     stab_describe(st, x, lr, fabs(li), out);
     return LCE_OK;
 }

@@ -55,6 +55,10 @@ struct lce_stab {
     double *Z;                /* [nqf my] */
     double *Mr, *Kr;          /* [my^2] reduced mass and stiffness */
     double *Sred;             /* [m^2] x' = Sred x */
+    double *Ap, *Bp;          /* [m^2] the same as the pencil B x' = A x, M_r not inverted
+                               * (B = diag(I, M_r, I)), rows and columns equilibrated:
+                               * x = pcs .* x_p (stability_lin.c) */
+    double *pcs;              /* [m] the pencil's column scales */
     double *omega;            /* [my] rod's own frequencies [rad/s] */
     double *phi;              /* [my^2] their M_r-orthonormal shapes */
     double *work, *work2;     /* [max(nf, m)^2] */

@@ -327,6 +327,40 @@ static int rod_modes(lce_stab *st)
     return LCE_OK;
 }
 
+/* The reduced system as the pencil B x' = A x with B = diag(I, M_r, I): A = S but for the
+ * w rows, which stay M_r y'' = -K_r y - C_r y' + F s (already in Ap), rows and columns
+ * equilibrated (largest |entry| of A, B 1 per row, then per column; x = pcs .* x_p).
+ * S = B^{-1} A spans the rotary and axial modes (|S| ~ omega_max^2 ~ 1e14 1/s^2 on 100
+ * elements) through M_r^{-1} (the rotary inertia is (h/L)^2/12 of the translational):
+ * the slow eigenvalues of the explicit S carry a round-off of eps |S| / omega_1 (2e-4
+ * relative at n_s = 96 with Kelvin-Voigt damping), those of the pencil, by inverse
+ * iteration on A - s B, the accuracy of K_r, C_r, M_r themselves (docs/stability.md). */
+static void build_pencil(lce_stab *st)
+{
+    const int m = st->m, my = st->my;
+    double *A = st->Ap, *B = st->Bp, *cs = st->pcs, *rs = st->work;
+    for (int c = 0; c < m; c++)
+        for (int a = 0; a < m; a++)
+            if (a < my || a >= 2 * my) IX(A, m, a, c) = IX(st->Sred, m, a, c);
+    memset(B, 0, (size_t)m * m * sizeof *B);
+    for (int a = 0; a < m; a++) IX(B, m, a, a) = 1.0;
+    for (int b = 0; b < my; b++)
+        for (int a = 0; a < my; a++) IX(B, m, my + a, my + b) = IX(st->Mr, my, a, b);
+    for (int a = 0; a < m; a++) rs[a] = 0.0;
+    for (int c = 0; c < m; c++)
+        for (int a = 0; a < m; a++) rs[a] = fmax(rs[a], fmax(fabs(IX(A, m, a, c)), fabs(IX(B, m, a, c))));
+    for (int a = 0; a < m; a++) rs[a] = rs[a] > 0.0 ? 1.0 / rs[a] : 1.0;
+    for (int c = 0; c < m; c++) {
+        double v = 0.0;
+        for (int a = 0; a < m; a++) v = fmax(v, rs[a] * fmax(fabs(IX(A, m, a, c)), fabs(IX(B, m, a, c))));
+        cs[c] = v > 0.0 ? 1.0 / v : 1.0;
+        for (int a = 0; a < m; a++) {
+            IX(A, m, a, c) *= rs[a] * cs[c];
+            IX(B, m, a, c) *= rs[a] * cs[c];
+        }
+    }
+}
+
 int stab_reduce(lce_stab *st, char *err, size_t errlen)
 {
     const int nf = st->nf, nqf = st->nqf, my = st->my, n = st->n_s, m = st->m;
@@ -403,6 +437,8 @@ int stab_reduce(lce_stab *st, char *err, size_t errlen)
     double *Wb = st->work2 + (size_t)my * my;   /* the w rows, my x m */
     for (int c = 0; c < m; c++)
         for (int a = 0; a < my; a++) IX(Wb, my, a, c) = IX(S, m, iw + a, c);
+    for (int c = 0; c < m; c++)   /* the pencil's w rows: before M_r^{-1} */
+        for (int a = 0; a < my; a++) IX(st->Ap, m, iw + a, c) = IX(Wb, my, a, c);
     lce_dense_chol_solve(my, L, Wb, m);
     for (int c = 0; c < m; c++)
         for (int a = 0; a < my; a++) IX(S, m, iw + a, c) = IX(Wb, my, a, c);
@@ -417,6 +453,7 @@ int stab_reduce(lce_stab *st, char *err, size_t errlen)
         for (int c = 0; c < nfld; c++) IX(S, m, ifl + r, ifl + c) = bi * IX(A, nf, st->in + r, st->in + c);
     }
     (void)ncz;
+    build_pencil(st);
     return rod_modes(st);
 }
 
