@@ -327,6 +327,43 @@ static int rod_modes(lce_stab *st)
     return LCE_OK;
 }
 
+/* Z, an orthonormal basis of null(G) (G n_s x nqf), by the QR of G^T in node frames: each
+ * free node's displacement split along the chord of the element before it (t) and across
+ * it (n), the (n, theta) dofs of every node first and the t dofs last.  The Householder
+ * reflectors pivot on the rows the constraints act on, so the t dofs, which carry the
+ * axial stiffness EA/dS (~(12/h^2) dS^2 of the bending's: 4e8 L^-2 EI on 128 elements),
+ * stay out of the bending directions (exactly on the straight beam).  In the dofs' own
+ * order the pivots fall on x dofs too and Z mixes them in: the slow eigenvalues then
+ * carry EA/EI round-off (3e-7 relative at n_s = 96-128). */
+static int constraint_nullspace(lce_stab *st, const double *G)
+{
+    const int n = st->n_s, nqf = st->nqf, nfree = nqf / 3, my = st->my;
+    double *Gt = st->work;   /* G in the node frames, n x nqf */
+    for (int k = 0; k < nfree; k++) {
+        const int i = st->qidx[3 * k] / 5;   /* node; its chord: element i - 1 */
+        const double cx = st->cdir[2 * (i - 1)], cy = st->cdir[2 * (i - 1) + 1];
+        for (int e = 0; e < n; e++) {
+            const double gx = IX(G, n, e, 3 * k), gy = IX(G, n, e, 3 * k + 1);
+            IX(Gt, n, e, 2 * k) = -cy * gx + cx * gy;            /* n */
+            IX(Gt, n, e, 2 * k + 1) = IX(G, n, e, 3 * k + 2);    /* theta */
+            IX(Gt, n, e, 2 * nfree + k) = cx * gx + cy * gy;     /* t */
+        }
+    }
+    int rc = lce_dense_nullspace(st->dn, n, nqf, Gt, st->work2, &st->info.rcond_G);
+    if (rc != 0) return rc;
+    const double *Zt = st->work2;
+    for (int b = 0; b < my; b++)
+        for (int k = 0; k < nfree; k++) {
+            const int i = st->qidx[3 * k] / 5;
+            const double cx = st->cdir[2 * (i - 1)], cy = st->cdir[2 * (i - 1) + 1];
+            const double zn = IX(Zt, nqf, 2 * k, b), zt = IX(Zt, nqf, 2 * nfree + k, b);
+            IX(st->Z, nqf, 3 * k, b) = cx * zt - cy * zn;
+            IX(st->Z, nqf, 3 * k + 1, b) = cy * zt + cx * zn;
+            IX(st->Z, nqf, 3 * k + 2, b) = IX(Zt, nqf, 2 * k + 1, b);
+        }
+    return 0;
+}
+
 /* The reduced system as the pencil B x' = A x with B = diag(I, M_r, I): A = S but for the
  * w rows, which stay M_r y'' = -K_r y - C_r y' + F s (already in Ap), rows and columns
  * equilibrated (largest |entry| of A, B 1 per row, then per column; x = pcs .* x_p).
@@ -385,7 +422,7 @@ int stab_reduce(lce_stab *st, char *err, size_t errlen)
         snprintf(err, errlen, "stability: the transverse element rows are not holonomic (%.3g)", goff / gsc);
         return LCE_ELAPACK;
     }
-    if (lce_dense_nullspace(st->dn, n, nqf, G, st->Z, &st->info.rcond_G) != 0 || st->info.rcond_G < 1e-12) {
+    if (constraint_nullspace(st, G) != 0 || st->info.rcond_G < 1e-12) {
         snprintf(err, errlen, "stability: the constraint Jacobian is rank deficient (%.3g)", st->info.rcond_G);
         return LCE_ELAPACK;
     }
