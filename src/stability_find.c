@@ -140,7 +140,14 @@ static int brent(finder *f, lce_stab_point pa, lce_stab_point pb, int track, lce
             c = a; fc = fa; pc = pa;
         }
         const double tol = 0.5 * f->o->rtol * fabs(b) + 1e-300, xm = 0.5 * (c - b);
-        if (fabs(xm) <= tol || fb == 0.0) break;
+        if (fabs(xm) <= tol) break;
+        if (fb == 0.0) {   /* sigma 0 to round-off at b (sigma_of): the root is b within the
+                            * band |sigma| <= 1e-12 |lambda|, by the secant to c that wide */
+            const double band = 2e-12 * sqrt(pb.lead.re * pb.lead.re + pb.lead.im * pb.lead.im);
+            *root = pb;
+            *width = fc != 0.0 ? fmin(fabs(c - b), band * fabs(c - b) / fabs(fc)) : fabs(c - b);
+            return LCE_OK;
+        }
         if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
             const double s = fb / fa;
             double P, Q;
