@@ -21,6 +21,7 @@
 #include "stability_impl.h"
 #include "util_check.h"
 #include "util_scene.h"
+#include "util_stab.h"
 
 #define PI 3.14159265358979323846
 
@@ -250,33 +251,6 @@ END_TEST
 
 /* ---- the damped cantilever in the dark -------------------------------------------------- */
 
-/* The eigenvalue (im > 0) nearest omega. */
-static const lce_stab_mode *near(const lce_stab *st, double omega)
-{
-    const lce_stab_mode *best = NULL;
-    for (int k = 0; k < st->n_modes; k++)
-        if (st->modes[k].im > 0.0 && (!best || fabs(st->modes[k].im - omega) < fabs(best->im - omega)))
-            best = &st->modes[k];
-    return best;
-}
-
-/* The rotary share of the kinetic energy of the rod's own mode k (phi^T M_rot phi over
- * phi^T M phi, phi = Z phi_k): viscous damping acts on the translations only. */
-static double rotary_share(const lce_stab *st, int k)
-{
-    const int nqf = st->nqf, my = st->my, N = st->N;
-    double *q = calloc((size_t)nqf, sizeof *q), rot = 0.0, tot = 0.0;
-    for (int a = 0; a < nqf; a++)
-        for (int b = 0; b < my; b++) q[a] += st->Z[a + (size_t)nqf * b] * st->phi[b + (size_t)my * k];
-    for (int a = 0; a < nqf; a++) {
-        const int sa = st->qidx[a];
-        for (int b = 0; b < nqf; b++) tot += q[a] * st->M[sa + (size_t)N * st->qidx[b]] * q[b];
-        if (sa % 5 == 2) rot += st->M[sa + (size_t)N * sa] * q[a] * q[a];
-    }
-    free(q);
-    return rot / tot;
-}
-
 START_TEST(test_dark_cantilever)
 {
     /* J = 0: the rod's own modes, damped by the viscous c.  With C = c M exactly
@@ -296,10 +270,10 @@ START_TEST(test_dark_cantilever)
     const double *w = lce_stab_rod_omega(st0, &nw);
     double w0[2], eps[2];
     for (int k = 0; k < 2; k++) {
-        const lce_stab_mode *md = near(st0, w[k]);
+        const lce_stab_mode *md = stab_near(st0, w[k]);
         ck_assert_double_lt(fabs(md->re), 1e-9 * md->im);   /* undamped: on the axis */
         w0[k] = md->im;
-        eps[k] = rotary_share(st0, k);
+        eps[k] = stab_rotary_share(st0, k);
     }
     double ws = 0.0, wo = 0.0;
     for (int ic = 0; ic < 2; ic++) {
@@ -309,7 +283,7 @@ START_TEST(test_dark_cantilever)
         set(&p, kv);
         lce_stab *st = analysed(&p, 0);
         for (int k = 0; k < 2; k++) {
-            const lce_stab_mode *md = near(st, w0[k]);
+            const lce_stab_mode *md = stab_near(st, w0[k]);
             const double ce = c * (1.0 - eps[k]);
             const double es = fabs(md->re + 0.5 * ce) / (0.5 * c);
             const double eo = fabs(md->im * md->im - (w0[k] * w0[k] - 0.25 * ce * ce)) / (0.25 * c * c);
@@ -331,7 +305,7 @@ START_TEST(test_dark_cantilever)
     const double wax = 0.5 * PI * sqrt(p.E / p.rho) / p.L;
     int kax = 0;
     for (int k = 1; k < nw; k++) if (fabs(w[k] - wax) < fabs(w[kax] - wax)) kax = k;
-    const double wk[3] = {w0[0], w0[1], near(st0, w[kax])->im};
+    const double wk[3] = {w0[0], w0[1], stab_near(st0, w[kax])->im};
     set(&p, "damping=0");
     set(&p, "eta=1e3");
     lce_stab *stk = analysed(&p, 0);
@@ -366,7 +340,7 @@ START_TEST(test_dark_cantilever)
         set(&p, kv);
         lce_stab *st = analysed(&p, 0);
         w = lce_stab_rod_omega(st, &nw);
-        for (int k = 0; k < 2; k++) err[m][k] = near(st, w[k])->im / (bl[k] * bl[k] * w_unit) - 1.0;
+        for (int k = 0; k < 2; k++) err[m][k] = stab_near(st, w[k])->im / (bl[k] * bl[k] * w_unit) - 1.0;
         fprintf(stderr, "dark, uniform n_s = %d: omega_01, omega_02 / continuum - 1 = %.3e, %.3e\n", ns[m],
                 err[m][0], err[m][1]);
         lce_stab_free(st);
@@ -519,7 +493,7 @@ START_TEST(test_reduction_vs_pencil)
     fprintf(stderr, "reduction: %d leading eigenvalues (%d unknowns reduced to %d) match the full pencil's "
             "to %.2e relative\n", checked, nf, st->m, worst);
     ck_assert_int_eq(checked, 8);
-    ck_assert_double_lt(worst, 5e-7);
+    ck_assert_double_lt(worst, 1e-8);
     free(A); free(B);
     lce_stab_free(st);
 }

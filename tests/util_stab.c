@@ -2,6 +2,8 @@
 #include "util_stab.h"
 
 #include <check.h>
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rod_impl.h"
@@ -61,4 +63,29 @@ int stab_run(lce_split *s, double t_end, double *t, double *y, int nmax)
         y[k++] = s->rod->y[s->n_s];
     }
     return k;
+}
+
+const lce_stab_mode *stab_near(const lce_stab *st, double omega)
+{
+    const lce_stab_mode *best = NULL;
+    for (int k = 0; k < st->n_modes; k++)
+        if (st->modes[k].im > 0.0 && (!best || fabs(st->modes[k].im - omega) < fabs(best->im - omega)))
+            best = &st->modes[k];
+    return best;
+}
+
+double stab_rotary_share(const lce_stab *st, int k)
+{
+    const int nqf = st->nqf, my = st->my, N = st->N;
+    double *q = calloc((size_t)nqf, sizeof *q), rot = 0.0, tot = 0.0;
+    ck_assert_ptr_nonnull(q);
+    for (int a = 0; a < nqf; a++)
+        for (int b = 0; b < my; b++) q[a] += st->Z[a + (size_t)nqf * b] * st->phi[b + (size_t)my * k];
+    for (int a = 0; a < nqf; a++) {
+        const int sa = st->qidx[a];
+        for (int b = 0; b < nqf; b++) tot += q[a] * st->M[sa + (size_t)N * st->qidx[b]] * q[b];
+        if (sa % 5 == 2) rot += st->M[sa + (size_t)N * sa] * q[a] * q[a];
+    }
+    free(q);
+    return rot / tot;
 }

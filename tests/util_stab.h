@@ -15,4 +15,11 @@ void stab_seed(lce_split *s, const lce_stab *st, const double *x, double eps);
  * (t[] the times; at most nmax).  Returns the samples written. */
 int stab_run(lce_split *s, double t_end, double *t, double *y, int nmax);
 
+/* The eigenvalue of st (after lce_stab_eigen; im > 0) nearest the frequency omega [rad/s]. */
+const lce_stab_mode *stab_near(const lce_stab *st, double omega);
+
+/* The rotary share of the kinetic energy of the rod's own mode k (phi^T M_rot phi over
+ * phi^T M phi, phi = Z phi_k): viscous damping acts on the translations only. */
+double stab_rotary_share(const lce_stab *st, int k);
+
 #endif
