@@ -318,15 +318,21 @@ int lce_stab_eigen(lce_stab *st, int nvec, int npolish)
      * pencil about each of the leading ones (lce_stab_track) polishes them to the accuracy
      * of K_r, C_r, M_r (to 1e-10 the full unreduced pencil's: docs/stability.md); accepted
      * where it lands nearer to dgeev's value than half the distance to any other of them
-     * (the same eigenvalue).  They stay in the order of dgeev's real parts. */
-    for (int i = 0; i < k && i < npolish; i++) {
+     * (the same eigenvalue).  A cluster (another within 1e-6 relative: the dark beam's n_c
+     * layers all at -1/tau) cannot be told apart that way: left as dgeev has it, not
+     * counted in npolish.  They stay in the order of dgeev's real parts. */
+    for (int i = 0, np = 0; i < k && np < npolish; i++) {
         lce_stab_mode *md = &st->modes[i], pm;
         const double mag = sqrt(md->re * md->re + md->im * md->im), d = 1e-6 * (1.0 + mag);
         double gap = INFINITY;
+        int same = 0;   /* dgeev's values equal to md's: md's own, and any exact repeats */
         for (int j = 0; j < m; j++) {
             const double g = sqrt(cabs2(st->dn->wr[j] - md->re, st->dn->wi[j] - md->im));
             if (g > 0.0) gap = fmin(gap, g);
+            else same++;
         }
+        if (same > 1 || gap <= 1e-6 * (1.0 + mag)) continue;
+        np++;
         if (lce_stab_track(st, md->re + d, md->im + d, &pm) != LCE_OK) continue;
         const double moved = sqrt(cabs2(pm.re - md->re, pm.im - md->im));
         if (moved <= 1e-2 * (1.0 + mag) && moved < 0.5 * gap) *md = pm;
