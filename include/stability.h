@@ -27,7 +27,9 @@
  * the unshearability constraint G q = 0, eliminated with an orthonormal basis Z of
  * null(G) (q = Z y).  What remains, x = (y, y', n_c, T), has a regular mass matrix, so
  * every eigenvalue is finite (no infinite eigenvalues to discard, none of the spurious
- * large ones a pencil of index 3 leaves in floating point); dgeev with balancing.
+ * large ones a pencil of index 3 leaves in floating point); dgeev with balancing for the
+ * spectrum, the leading eigenvalues polished by inverse iteration on the reduced pencil
+ * (M_r not inverted: docs/stability.md, Eigenvalues).
  *
  * Units: eigenvalues in 1/s (re = growth rate sigma, im = angular frequency); key values
  * in the key's SI unit.
@@ -106,12 +108,14 @@ int lce_stab_linearize(lce_stab *st, char *err, size_t errlen);
 
 /* Eigenvalues of the reduced system (dgeev), sorted by real part (largest first), with
  * the descriptions of the first nvec (eigenvectors: the expensive part; 0 allowed); the
- * first npolish refined by inverse iteration (dgeev's error on the slow eigenvalues is
- * ~1e-6 relative, the polished ones' ~1e-7: docs/stability.md).  LCE_OK or
- * LCE_ELAPACK. */
+ * first npolish (clusters within 1e-6 relative skipped and not counted) refined by
+ * inverse iteration on the reduced pencil (lce_stab_track; dgeev's error on the slow
+ * eigenvalues grows to 1e-4 relative past 100 elements, the polished ones' is the full
+ * pencil's to 1e-11: docs/stability.md).  LCE_OK or LCE_ELAPACK. */
 int lce_stab_eigen(lce_stab *st, int nvec, int npolish);
 
-/* The leading eigenvalue only, by inverse iteration about the shift (sr, si) [1/s]
+/* The leading eigenvalue only, by inverse iteration on the reduced pencil (A - s B, M_r
+ * not inverted) about the shift (sr, si) [1/s]
  * (e.g. the last one of a path), verified: LCE_OK, or LCE_ENEWTON when the iteration
  * does not settle within tolerance (the caller then takes lce_stab_eigen). */
 int lce_stab_track(lce_stab *st, double sr, double si, lce_stab_mode *out);

@@ -291,7 +291,8 @@ int cmd_stability(int argc, char **argv)
                      : write_single(&p, st, out, sum, sizeof sum, &o);
     lce_fmt_put(sum, sizeof sum, &o, "analysis\tlinear stability of the steady lit equilibrium (docs/stability.md)\n");
     lce_fmt_put(sum, sizeof sum, &o, "eigensolver\tdgeev (balanced) on the reduced ODE, the leading eigenvalues "
-                             "polished by inverse iteration; --find: tracked by inverse iteration in Brent's method\n");
+                             "polished by inverse iteration on its pencil (M_r not inverted); --find: tracked the "
+                             "same way in Brent's method\n");
     lce_fmt_put(sum, sizeof sum, &o, "cpu_s\t%.6g\nwall_s\t%.6g\n", cpu, wall);
     lce_fmt_put(sum, sizeof sum, &o, "status\t%s\n", status ? "failed" : "complete");
     if (o >= sizeof sum) { msg("summary.tsv: text too long"); status = status ? status : EXIT_IO; }
