@@ -295,8 +295,8 @@ START_TEST(test_dark_cantilever)
         }
         lce_stab_free(st);
     }
-    ck_assert_double_lt(ws, 1e-8);
-    ck_assert_double_lt(wo, 2e-5);
+    ck_assert_double_lt(ws, 1e-12);
+    ck_assert_double_lt(wo, 5e-6);
     /* Kelvin-Voigt eta alone: C = (eta/E) K (the moment's and, through the axial strain
      * rate, the axial force's), proportional to the stiffness of the straight dark beam,
      * so lambda^2 + (eta/E) omega_0^2 lambda + omega_0^2 = 0 exactly: sigma_n = -eta
@@ -323,7 +323,7 @@ START_TEST(test_dark_cantilever)
                 : "axial mode 1", best->re, sig, es, em);
         wkv = fmax(wkv, fmax(es, em));
     }
-    ck_assert_double_lt(wkv, 2e-7);
+    ck_assert_double_lt(wkv, 2e-8);
     lce_stab_free(stk);
     set(&p, "eta=0");
     lce_stab_free(st0);
