@@ -102,6 +102,12 @@ START_TEST(test_dark_first_frequency_fine)
     ck_assert_double_lt(o2, 2.02);
     ck_assert_double_gt(e[2] / (0.117 / (128.0 * 128.0)), 0.8);
     ck_assert_double_lt(e[2] / (0.117 / (128.0 * 128.0)), 1.2);
+    /* the constant settles as the next term's 1/n_s^4 does (changes 1.0e-4, 3e-5); the
+     * null space's EA/dS round-off (docs/stability.md) left it 7e-4 apart */
+    const double c1 = er[1] * ns[1] * ns[1] - er[0] * ns[0] * ns[0], c2 = er[2] * ns[2] * ns[2] - er[1] * ns[1] * ns[1];
+    fprintf(stderr, "dark, first frequency: n_s^2 x error changes by %.2e, %.2e\n", c1, c2);
+    ck_assert_double_lt(fabs(c1), 2e-4);
+    ck_assert_double_lt(fabs(c2), 1e-4);
     ck_assert_double_lt(esig, 2e-7);
     for (int m = 0; m < 3; m++) ck_assert_int_eq(mode[m], 1);   /* the leading one: bending mode 1 */
     /* viscous c = 20 1/s alone on the finest mesh: sigma_1 = -c (1 - eps_1)/2 and
@@ -139,7 +145,7 @@ Suite *stability_mesh_suite(void)
 {
     Suite *s = suite_create("stability_mesh");
     TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 60);
+    tcase_set_timeout(tc, 120);   /* ~3 s of CPU; the wall clock of a loaded machine */
     tcase_add_test(tc, test_dark_first_frequency_fine);
     suite_add_tcase(s, tc);
     return s;
