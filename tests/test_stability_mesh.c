@@ -11,9 +11,9 @@
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 
 #include "stability_impl.h"
+#include "util_check.h"
 #include "util_scene.h"
 #include "util_stab.h"
 
@@ -153,9 +153,5 @@ Suite *stability_mesh_suite(void)
 
 int main(void)
 {
-    SRunner *sr = srunner_create(stability_mesh_suite());
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return check_run(stability_mesh_suite());
 }
