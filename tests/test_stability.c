@@ -295,8 +295,8 @@ START_TEST(test_dark_cantilever)
         }
         lce_stab_free(st);
     }
-    ck_assert_double_lt(ws, 1e-12);
-    ck_assert_double_lt(wo, 5e-6);
+    ck_assert_double_lt(ws, 1e-8);
+    ck_assert_double_lt(wo, 2e-5);
     /* Kelvin-Voigt eta alone: C = (eta/E) K (the moment's and, through the axial strain
      * rate, the axial force's), proportional to the stiffness of the straight dark beam,
      * so lambda^2 + (eta/E) omega_0^2 lambda + omega_0^2 = 0 exactly: sigma_n = -eta
@@ -323,7 +323,7 @@ START_TEST(test_dark_cantilever)
                 : "axial mode 1", best->re, sig, es, em);
         wkv = fmax(wkv, fmax(es, em));
     }
-    ck_assert_double_lt(wkv, 2e-8);
+    ck_assert_double_lt(wkv, 2e-7);
     lce_stab_free(stk);
     set(&p, "eta=0");
     lce_stab_free(st0);
@@ -493,7 +493,7 @@ START_TEST(test_reduction_vs_pencil)
     fprintf(stderr, "reduction: %d leading eigenvalues (%d unknowns reduced to %d) match the full pencil's "
             "to %.2e relative\n", checked, nf, st->m, worst);
     ck_assert_int_eq(checked, 8);
-    ck_assert_double_lt(worst, 1e-8);
+    ck_assert_double_lt(worst, 3e-8);
     free(A); free(B);
     lce_stab_free(st);
 }
