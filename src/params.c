@@ -612,18 +612,7 @@ void lce_params_warnings(const lce_params *p, lce_warnings *w)
                         "needs the relaxation term of eq. (2))", p->U_minus_Delta);
     if (!p->decay && p->tau != KEYS[kidx("tau")].def)
         lce_warn_add(w, "tau = %g s has no effect with decay = off", p->tau);
-    /* decay = off lowers n_c by at most t_end/tau (photochem.c).  Measured effect of
-     * decay = on: photostress 0.10 t_end/tau of the saturation stress (1.5e-3 at 150 s),
-     * bend 0.018 t_end/tau L on the tip (5.4e-5 L at 30 s): both targets (1e-3 of
-     * saturation, 1e-4 L) hold while t_end/tau <= 5e-3. */
-    if (!p->decay && p->t_end / p->tau > 5e-3) {
-        const int cc = p->bc == LCE_BC_CLAMPED_CLAMPED;
-        lce_warn_add(w, "decay = off drops the cis relaxation n_c/tau of eq. (2): over t_end = %g s "
-                        "it would lower n_c by up to t_end/tau = %.2g (expect ~%.1e %s); set "
-                        "decay = on", p->t_end, p->t_end / p->tau,
-                     (cc ? 0.10 : 0.018) * p->t_end / p->tau,
-                     cc ? "of the saturation stress" : "L on the tip");
-    }
+    /* decay = off itself: its bound is carried along the run (split_decay.c), said there */
     if (!p->inertia && p->eta > 0)
         lce_warn_add(w, "eta = %g Pa s has no effect with inertia = off (the quasi-static rod "
                         "has no strain rate)", p->eta);

@@ -54,6 +54,7 @@ void lce_split_free(lce_split *s)
     lce_free(s->lam_it); lce_free(s->kap_it); lce_free(s->kin_prev); lce_free(s->ein_prev); lce_free(s->theta_prev);
     lce_free(s->y_new); lce_free(s->y_hist); lce_free(s->a_old);
     lce_split_window_free(s);
+    lce_split_decay_free(s);
     lce_free(s);
 }
 
@@ -152,6 +153,7 @@ lce_split *lce_split_alloc(const lce_params *p, int *rc)
     lce_photo_warnings(p, &s->warn);
     if (p->shadow && (why = lce_split_shade_alloc(s)) != LCE_OK) goto fail;
     if ((why = lce_split_window_alloc(s)) != LCE_OK) goto fail;
+    if ((why = lce_split_decay_alloc(s)) != LCE_OK) goto fail;
     why = LCE_ENOMEM;
     theta_sections(s, s->theta0);
     for (int e = 0; e < n; e++) {
@@ -294,6 +296,7 @@ int lce_split_step(lce_split *s, double dt, int restart)
 
 void lce_split_accept(lce_split *s, double dt)
 {
+    lce_split_decay_step(s, dt);   /* reads n_c at both ends of the step */
     lce_photo_accept(s->ph);
     if (s->ht) lce_heat_accept(s->ht);
     for (int i = 0; i <= s->n_s; i++) {
@@ -580,6 +583,7 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     int r1 = lce_table_close(&hist), r2 = lce_table_close(&shp), r3 = lce_table_close(&prof);
     if (rc == LCE_OK && (r0 || r1 || r2 || r3)) { rc = LCE_EIO; s->fail_stage = "output"; }
     if (rc == LCE_OK) lce_split_window_finish(s);
+    lce_split_decay_finish(s);   /* the bound over the steps taken, whatever ended the run */
     return rc;
 }
 

@@ -69,6 +69,13 @@ struct lce_split {
     lce_osc_rec *win;         /* NULL when quasi-static */
     lce_osc osc;
     int osc_rc;               /* LCE_OK once a complete run was analyzed */
+    /* decay = off: the bound on what the dropped relaxation changes (split_decay.c);
+     * NULL with decay = on */
+    double *dcy_v, *dcy_l;    /* upper, lower bound on n_c,off - n_c,on per layer [n_cs*n_z] */
+    double *dcy_T;            /* bound on the mean temperature's change [n_cs] [K] */
+    double *dcy_Q;            /* the last step's bound on int |dH| dz [n_cs] [W/m^2] */
+    double *dcy_D;            /* scratch [6 n_z] */
+    double dcy_max, dcy_max_chem, dcy_max_heat, dcy_max_t;   /* largest bound so far (m or Pa) */
 };
 
 /* split_shade.c: the beam's shape carried from the rod to the light's shading function.
@@ -91,5 +98,17 @@ void lce_split_window_record(lce_split *s);    /* with every history row */
 void lce_split_window_finish(lce_split *s);    /* after a complete run */
 /* The osc_* lines into buf (like snprintf; 0 when there are none). */
 int lce_split_window_summary(const lce_split *s, char *buf, size_t len);
+
+/* split_decay.c (decay = off; with decay = on all do nothing).  alloc: LCE_OK or
+ * LCE_ENOMEM; step: after an accepted step, before lce_photo_accept (it reads n_c at
+ * both ends of the step); finish: the warning after the run; bound: the largest bound
+ * over the steps taken in the scene's unit (L; clamped-clamped: of the final stress),
+ * its cis and heat parts and the target it is held to. */
+int lce_split_decay_alloc(lce_split *s);
+void lce_split_decay_free(lce_split *s);
+void lce_split_decay_step(lce_split *s, double dt);
+void lce_split_decay_finish(lce_split *s);
+double lce_split_decay_bound(const lce_split *s, double *chem, double *heat, double *target);
+void lce_split_decay_state(lce_split *s, lce_state *st);
 
 #endif

@@ -59,4 +59,5 @@ void lce_split_state(lce_split *s, lce_state *st)
     if (s->ht) lce_heat_state(s->ht, st);
     lce_rod_state(s->rod, st);
     if (s->shd) lce_split_shade_state(s, st);
+    lce_split_decay_state(s, st);
 }

@@ -29,6 +29,12 @@ int lce_split_summary(const lce_split *s, int status, char *buf, size_t len)
     if (s->ht) lce_heat_describe(s->ht, hm, sizeof hm);
     lce_fmt_put(buf, len, &o, "model_heat\t%s\n", hm);
     lce_fmt_put(buf, len, &o, "model_decay\t%s\n", p->decay ? "on" : "off");
+    if (!p->decay && !p->inertia) {   /* split_decay.c: what decay = on could change, at most */
+        double dc, dh, dt;
+        double db = lce_split_decay_bound(s, &dc, &dh, &dt);
+        lce_fmt_put(buf, len, &o, "decay_off_bound\t%.3e %s (cis %.3e, heat %.3e; target %g)\n", db,
+            p->bc == LCE_BC_CLAMPED_CLAMPED ? "of the final stress" : "L", dc, dh, dt);
+    }
     lce_fmt_put(buf, len, &o, "model_strain\t%s\n", p->effects == LCE_FX_BOTH ? "chemical+thermal"
                                : p->effects == LCE_FX_CHEMICAL ? "chemical" : "thermal");
     lce_fmt_put(buf, len, &o, "discretization_chosen\ttol = %g: %s\n", p->tol, s->chosen);

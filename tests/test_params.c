@@ -547,7 +547,8 @@ static void check_bad(const char *what, const char *text, size_t len, int line, 
 
 /* Keys with no effect in the chosen model are said, once each; the scenes as shipped say
  * nothing (photostress runs decay = on: its 150 s make decay = off cost ~1.5e-3 of the
- * saturation stress, above its target 1e-3, which the warning says); the list keeps
+ * saturation stress, above its target 1e-3, which the run's own bound says: split_decay.c,
+ * test_decay); the list keeps
  * LCE_WARN_MAX messages and counts the rest. */
 START_TEST(test_warnings)
 {
@@ -561,17 +562,11 @@ START_TEST(test_warnings)
         lce_warn_init(&w);
         lce_params_warnings(&p, &w);
         if (i == 0) {
-            ck_assert_msg(w.n == 0, "%s warns: %s", scenes[i], w.msg[0]);
+            /* decay = off alone: no a-priori warning (its bound is carried along the run,
+             * split_decay.c; test_decay) */
             ck_assert_int_eq(lce_params_set(&p, "decay=off", err, sizeof err), LCE_OK);
             lce_params_warnings(&p, &w);
-            ck_assert_int_eq(w.n, 1);
-            ck_assert_ptr_nonnull(strstr(w.msg[0], "decay = off drops the cis relaxation n_c/tau "
-                                         "of eq. (2): over t_end = 150 s it would lower n_c by up "
-                                         "to t_end/tau = 0.015 (expect ~1.5e-03 of the saturation "
-                                         "stress); set decay = on"));
-            lce_warn_init(&w);
-            ck_assert_int_eq(lce_params_set(&p, "t_end=50", err, sizeof err), LCE_OK);
-            lce_params_warnings(&p, &w);
+            ck_assert_msg(w.n == 0, "%s with decay = off warns: %s", scenes[i], w.msg[0]);
         }
         ck_assert_msg(w.n == 0, "%s warns: %s", scenes[i], w.msg[0]);
         ck_assert_int_eq(lce_params_set(&p, "decay=off", err, sizeof err), LCE_OK);
@@ -585,8 +580,7 @@ START_TEST(test_warnings)
         lce_warn_init(&w);
         ck_assert_int_eq(lce_params_set(&p, "tau=100", err, sizeof err), LCE_OK);
         lce_params_warnings(&p, &w);
-        ck_assert_int_eq(w.n, 3);   /* t_end/tau > 5e-3 for every scene now */
-        ck_assert_ptr_nonnull(strstr(w.msg[2], "decay = off drops"));
+        ck_assert_int_eq(w.n, 2);   /* tau and U_minus_Delta: no effect with decay = off */
         ck_assert_int_eq(lce_params_set(&p, "decay=on", err, sizeof err), LCE_OK);
         lce_warn_init(&w);
         lce_params_warnings(&p, &w);
