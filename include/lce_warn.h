@@ -8,7 +8,12 @@
 #define LCE_WARN_H
 
 #define LCE_WARN_MAX 16     /* kept; further ones are counted in `dropped` */
-#define LCE_WARN_LEN 256    /* bytes per message, NUL included (longer ones are cut) */
+/* Bytes per message, NUL included.  The longest the program writes is the period warning
+ * of split_window.c, ~320 bytes with every number at its widest (then the decay bound's
+ * of split_decay.c, ~210; every format string measured with its conversions at their
+ * widest); 512 holds them with room.  A longer message is cut and ends in "...", never
+ * silently. */
+#define LCE_WARN_LEN 512
 
 typedef struct {
     int n;                  /* messages kept */
@@ -18,7 +23,8 @@ typedef struct {
 
 void lce_warn_init(lce_warnings *w);
 /* Append one message (printf format).  A message equal to one already kept is dropped
- * silently; newlines and tabs in the text become spaces. */
+ * silently; newlines and tabs in the text become spaces (summary.tsv's `warnings` is one
+ * field); one longer than LCE_WARN_LEN - 1 bytes is cut to that and ends in "...". */
 void lce_warn_add(lce_warnings *w, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 

@@ -15,8 +15,10 @@ void lce_warn_add(lce_warnings *w, const char *fmt, ...)
     char buf[LCE_WARN_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    int n = vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    if (n < 0) snprintf(buf, sizeof buf, "(a warning that could not be formatted)");
+    else if ((size_t)n >= sizeof buf) memcpy(buf + sizeof buf - 4, "...", 4);   /* cut: said */
     for (char *c = buf; *c; c++)
         if (*c == '\n' || *c == '\t' || *c == '\r') *c = ' ';
     for (int i = 0; i < w->n; i++)

@@ -414,6 +414,9 @@ static int warned_period(const char *scene, const char *const *sets)
     for (int i = 0; i < w->n; i++)
         if (strstr(w->msg[i], "inertia = on: the first bending mode's")) {
             hit = 1;
+            /* the longest message the program writes (lce_warn.h): whole, not cut */
+            ck_assert_uint_lt(strlen(w->msg[i]), LCE_WARN_LEN - 1);
+            ck_assert_ptr_nonnull(strstr(w->msg[i], "set"));
             fprintf(stderr, "%s: %s\n", scene, w->msg[i]);
         }
     lce_split_free(s);

@@ -592,6 +592,18 @@ START_TEST(test_warnings)
     ck_assert_int_eq(w.n, LCE_WARN_MAX);
     ck_assert_int_eq(w.dropped, 3);
     ck_assert_str_eq(w.msg[1], "message 1 ");
+    /* a message longer than the buffer is cut and says so; one that fits is kept whole */
+    static char big[2 * LCE_WARN_LEN];
+    memset(big, 'x', sizeof big - 1);
+    lce_warn_init(&w);
+    lce_warn_add(&w, "%s", big);
+    ck_assert_uint_eq(strlen(w.msg[0]), LCE_WARN_LEN - 1);
+    ck_assert_str_eq(w.msg[0] + LCE_WARN_LEN - 4, "...");
+    ck_assert_int_eq(w.msg[0][LCE_WARN_LEN - 5], 'x');
+    big[LCE_WARN_LEN - 1] = '\0';
+    lce_warn_add(&w, "%s", big);
+    ck_assert_uint_eq(strlen(w.msg[1]), LCE_WARN_LEN - 1);
+    ck_assert_int_eq(w.msg[1][LCE_WARN_LEN - 2], 'x');
 }
 END_TEST
 
