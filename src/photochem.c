@@ -293,7 +293,8 @@ int lce_photo_step(lce_photo *ph, double dt, const double *Jsurf0, const signed 
     if (!(dt > 0.0) || !isfinite(dt)) return LCE_EARG;
     /* decay = off drops n_c/tau of eq. (2) (and the indirect heating of eq. 4): since
      * dn_c/dt >= -n_c/tau, that lowers n_c by at most t_end/tau relative over a run;
-     * lce_params_warnings says so where that exceeds what the scenes' targets allow. */
+     * a bound on what that changes is carried along the run (split_decay.c), which warns
+     * where it exceeds the target. */
     return ph->p->decay ? step_decay(ph, dt, Jsurf0, face0, Jsurf1, face1)
                         : step_exact(ph, dt, Jsurf0, face0, Jsurf1, face1);
 }

@@ -22,8 +22,9 @@
  *              time scale), |int z dT dz| <= (1/k_a) int |w| |dH| dz, w = z^3/6 - h^2 z/8
  *              (-k_a T'' = dH - mean, insulated faces: the Robin faces' share is O(Bi));
  *   extension  |d eps_bar| <= C_ch <v> + C_th dT_m, the mean dT_m from its own balance
- *              rho c_s h dT_m/dt = int dH dz - 2 G_b dT_m (exact over the step for the
- *              step's larger source);
+ *              rho c_s h dT_m/dt = int dH dz - 2 G_b dT_m/(1 + Bi) (exact over the step
+ *              for the step's larger source; the faces of the quasi-steady profile sit up
+ *              to O(Bi) below the mean, Bi = h_c h/k_a);
  *   a free tip |d r_tip| <= int (L - S) |d kappa| dS + int |d eps_bar| dS (clamped-free,
  *              the rod quasi-static: kappa follows kappa_s);
  *   the stress of a clamped-clamped beam |d sigma| <= E (1/L) int |d eps_bar| dS.
@@ -120,7 +121,8 @@ static void measure(lce_split *s, double dt, double *chem, double *heat)
     const double h = p->h, dz = h / nz, c = dz / p->d, L = p->L;
     const double cch = p->effects == LCE_FX_THERMAL ? 0.0 : fabs(p->C_ch);
     const double cth = p->effects == LCE_FX_CHEMICAL || !s->ht ? 0.0 : fabs(p->C_th);
-    const double rc = p->rho * p->c_s * h, G2 = s->ht ? 2.0 * s->ht->G_b : 0.0;
+    /* the faces lose 2 G_b dT_m less the quasi-steady profile's O(Bi) dip at the faces */
+    const double rc = p->rho * p->c_s * h, G2 = s->ht ? 2.0 * s->ht->G_b / (1.0 + s->ht->Bi) : 0.0;
     const double decay_T = G2 > 0.0 ? exp(-G2 * dt / rc) : 1.0;
     const int cc = p->bc == LCE_BC_CLAMPED_CLAMPED;
     double sc = 0.0, sh = 0.0;
