@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "split.h"
+#include "util_check.h"
 #include "util_scene.h"
 
 static table_t HA, HB;
@@ -116,9 +117,5 @@ int main(void)
     tcase_add_test(tc, the_bound_holds_and_warns_where_it_exceeds_the_target);
     tcase_add_test(tc, no_bound_with_decay_on);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return check_run(su);
 }
