@@ -214,9 +214,11 @@ static double ledger_run(const char *scene, double t_end, const char *const *kv,
     ck_assert_ptr_nonnull(s);
     ledger_ctx c = {energy(s->rod), fabs(energy(s->rod)), 0, 0, 0, p.inertia};
     ck_assert_double_eq(s->rod->W_light, 0.0);
-    /* the start's ledger is zero to a few 1e-13 of the energy, not bit-exactly (oscill on
-     * its 20 elements: 6.6e-24 J of 1.04e-11 J; exactly 0 on 16) */
-    ck_assert_double_le(fabs(s->rod->W_num), 1e-10 * c.scale);
+    /* the start's ledger is E - (E / Es) Es: zero up to its rounding (one of the cases on
+     * oscill's 20 elements 1.3e-16 of E; exactly 0 on 16) */
+    fprintf(stderr, "ledger %s: W_num at the start %.2e of the energy scale\n", scene,
+            c.scale > 0 ? fabs(s->rod->W_num) / c.scale : fabs(s->rod->W_num));
+    ck_assert_double_le(fabs(s->rod->W_num), 1e-15 * c.scale);
     ck_assert_int_eq(run_to(s, t_end, ledger_probe, &c), LCE_OK);
     *wl = s->rod->W_light;
     *wd = s->rod->W_diss;
