@@ -442,6 +442,23 @@ int lce_rod_step(lce_rod *r, double dt, const double *eps_bar, const double *kap
     return LCE_OK;
 }
 
+/* The iterate's state and its accepted copy, field by field: accept copies each pair one
+ * way, reject the other, so that the two can never list different fields. */
+static void state_copy(const lce_rod *r, rod_priv *P, int to_acc)
+{
+    const size_t nn = (size_t)P->N, n3 = (size_t)(3 * (P->n + 1)), ne = (size_t)P->n,
+                 nqe = (size_t)(r->nq * P->n);
+    const struct { double *cur, *acc; size_t n; } f[] = {
+        {P->u, P->u_acc, nn},       {P->v, P->v_acc, n3},       {P->acc, P->a_acc, n3},
+        {P->eb_cur, P->eb_acc, ne}, {P->ks_cur, P->ks_acc, ne}, {P->N_cur, P->N_acc, ne},
+        {P->Q_cur, P->Q_acc, ne},   {P->thq, P->thq_acc, nqe},  {P->ebq, P->ebq_acc, nqe},
+        {P->ksq, P->ksq_acc, nqe},  {P->an, P->an_acc, n3},     {P->ed, P->ed_acc, ne},
+        {P->edd, P->edd_acc, ne},
+    };
+    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
+        memcpy(to_acc ? f[k].acc : f[k].cur, to_acc ? f[k].cur : f[k].acc, f[k].n * sizeof(double));
+}
+
 void lce_rod_accept(lce_rod *r)
 {
     rod_priv *P = r->priv;
@@ -451,21 +468,9 @@ void lce_rod_accept(lce_rod *r)
     P->u_acc = x;
     P->hh2 = P->hh1;
     P->hh1 = P->dt_cur;
-    memcpy(P->u_acc, P->u, (size_t)P->N * sizeof *P->u);
-    memcpy(P->v_acc, P->v, (size_t)(3 * (P->n + 1)) * sizeof *P->v);
-    memcpy(P->a_acc, P->acc, (size_t)(3 * (P->n + 1)) * sizeof *P->acc);
-    memcpy(P->eb_acc, P->eb_cur, (size_t)P->n * sizeof *P->eb_acc);
-    memcpy(P->ks_acc, P->ks_cur, (size_t)P->n * sizeof *P->ks_acc);
-    memcpy(P->N_acc, P->N_cur, (size_t)P->n * sizeof *P->N_acc);
-    memcpy(P->Q_acc, P->Q_cur, (size_t)P->n * sizeof *P->Q_acc);
-    memcpy(P->thq_acc, P->thq, (size_t)(r->nq * P->n) * sizeof *P->thq);
-    memcpy(P->ebq_acc, P->ebq, (size_t)(r->nq * P->n) * sizeof *P->ebq);
-    memcpy(P->ksq_acc, P->ksq, (size_t)(r->nq * P->n) * sizeof *P->ksq);
     const size_t n3 = (size_t)(3 * (P->n + 1)) * sizeof(double), ne = (size_t)P->n * sizeof(double);
-    memcpy(P->an_prev, P->an_acc, n3);
-    memcpy(P->an_acc, P->an, n3);
-    memcpy(P->ed_acc, P->ed, ne);
-    memcpy(P->edd_acc, P->edd, ne);
+    memcpy(P->an_prev, P->an_acc, n3);   /* before an_acc takes the new step's */
+    state_copy(r, P, 1);
     memcpy(P->Np_acc, P->Np, ne);
     memcpy(P->Mp_acc, P->Mp, ne);
     P->W_light += P->dWl;
@@ -479,20 +484,7 @@ void lce_rod_accept(lce_rod *r)
 void lce_rod_reject(lce_rod *r)
 {
     rod_priv *P = r->priv;
-    memcpy(P->u, P->u_acc, (size_t)P->N * sizeof *P->u);
-    memcpy(P->v, P->v_acc, (size_t)(3 * (P->n + 1)) * sizeof *P->v);
-    memcpy(P->acc, P->a_acc, (size_t)(3 * (P->n + 1)) * sizeof *P->acc);
-    memcpy(P->eb_cur, P->eb_acc, (size_t)P->n * sizeof *P->eb_cur);
-    memcpy(P->ks_cur, P->ks_acc, (size_t)P->n * sizeof *P->ks_cur);
-    memcpy(P->N_cur, P->N_acc, (size_t)P->n * sizeof *P->N_cur);
-    memcpy(P->Q_cur, P->Q_acc, (size_t)P->n * sizeof *P->Q_cur);
-    memcpy(P->thq, P->thq_acc, (size_t)(r->nq * P->n) * sizeof *P->thq);
-    memcpy(P->ebq, P->ebq_acc, (size_t)(r->nq * P->n) * sizeof *P->ebq);
-    memcpy(P->ksq, P->ksq_acc, (size_t)(r->nq * P->n) * sizeof *P->ksq);
-    const size_t n3 = (size_t)(3 * (P->n + 1)) * sizeof(double), ne = (size_t)P->n * sizeof(double);
-    memcpy(P->an, P->an_acc, n3);
-    memcpy(P->ed, P->ed_acc, ne);
-    memcpy(P->edd, P->edd_acc, ne);
+    state_copy(r, P, 0);
     P->dWl = P->dWd = 0.0;
     P->fresh = 1;
     P->bad = 0;
