@@ -65,6 +65,10 @@ typedef struct {
     const lce_params *p;
     long n_factor;             /* factorizations over the run (summary.tsv) */
     long n_acc_qs, n_acc_cn;   /* accepted steps taken with TWO-SCALE / CN */
+    double x_sub;              /* CN substeps: largest (dt/m) 2 G_b/(rho c_s h) per substep
+                                  (lce_heat_set_substep; INFINITY: one step) */
+    int m_sub;                 /* substeps of the last CN step */
+    long n_sub;                /* accepted CN substeps beyond one per step */
 } lce_heat;
 
 /* T = T_0 everywhere; all memory is taken here.  NULL on failure, with the reason in *rc
@@ -80,6 +84,13 @@ void lce_heat_free(lce_heat *ht);
  * be called many times for one step; it always restarts from T_n.  LCE_OK, LCE_ENAN,
  * LCE_EARG (dt <= 0) or LCE_ELAPACK. */
 int lce_heat_step(lce_heat *ht, double dt, const double *H, const double *H1, int restart);
+
+/* CN's time error on the slowest, near-uniform mode (rate lambda_min <= 2 G_b/(rho c_s h))
+ * is second order in x = dt 2 G_b/(rho c_s h) and the controller does not see it (split.c:
+ * its estimate reads the strain moments' third differences): set by the split from tol
+ * (split_tol.c), every CN step is taken in the fewest equal substeps with x <= x_sub,
+ * the source held.  x_sub <= 0: one step (the default). */
+void lce_heat_set_substep(lce_heat *ht, double x_sub);
 
 /* Accept the step: T_n <- T. */
 void lce_heat_accept(lce_heat *ht);

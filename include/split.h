@@ -64,6 +64,9 @@ double lce_split_ns_error(int n_s, int order, double theta);
  * part of the turning bound [rad]; clamped-clamped KT_STRESS dt^2 Gamma J (Gamma J + 1/tau)
  * [of the saturation stress]. */
 double lce_split_dt_error(const lce_params *p, double dt, double theta_ch);
+/* The heat stage's CN substep bound x_sub (heat.h) from p->tol: the measured stress error
+ * KH_STRESS x_sub^2 [of the saturation] within tol/4 (split_tol.c); 0 (none) for tol = 0. */
+double lce_split_heat_xsub(const lce_params *p);
 void lce_split_free(lce_split *s);
 /* The parameters in force (the copy with the chosen discretization). */
 const lce_params *lce_split_params(const lce_split *s);

@@ -127,6 +127,7 @@ lce_heat *lce_heat_alloc(const lce_params *p, int n_cs, int *rc)
     ht->Bi = p->h_c * p->h / p->k_a;
     ht->lag = ht->t_diff * (p->Gamma * p->J + (p->decay ? 1.0 / p->tau : 0.0)) / (PI * PI);
     ht->lumped = choose_lumped(ht, p);
+    ht->x_sub = INFINITY;
     ht->G_b = p->h_c > 0.0 ? 1.0 / (ht->dz / (2.0 * p->k_a) + 1.0 / p->h_c) : 0.0;
     ht->T_n = lce_calloc(n, sizeof(double));
     ht->T = lce_calloc(n, sizeof(double));
@@ -260,7 +261,9 @@ static double face_flux(const lce_heat *ht, const double *x, const double *H, in
     return ht->G_b * ((x[b] - shift) + (x[t] - shift) + cf * (H[b] + H[t]));
 }
 
-static int step_cn(lce_heat *ht, double dt, const double *H, int restart)
+/* One CN step (or, restart = 1, two BE half steps) of dt from Tn to T (T == Tn allowed);
+ * adds the faces' heat loss to ht->loss. */
+static int cn_once(lce_heat *ht, double dt, const double *H, int restart, const double *Tn, double *T)
 {
     const lce_params *p = ht->p;
     const double Tenv = p->T_env, delta = 0.5 * dt, c = p->rho * p->c_s / delta;
@@ -272,24 +275,43 @@ static int step_cn(lce_heat *ht, double dt, const double *H, int restart)
      * lambda_min <= 2 G_b/(rho c_s h) (Rayleigh quotient of the uniform vector), so past
      * dt = rho c_s h/G_b every step takes the damped BE path (first order, monotone). */
     if (dt * ht->G_b > p->rho * p->c_s * p->h) restart = 1;
-    double *y = ht->rhs, *T = ht->T;
-    const double *Tn = ht->T_n;
+    double *y = ht->rhs;
     build_rhs(ht, c, Tn, H, y, Tenv);                  /* y = theta after the BE half step */
     if (lce_sptri_solve(M, y, n_cs, n_z) != 0) return LCE_ELAPACK;
     if (!restart) {
-        for (size_t k = 0; k < n; k++) T[k] = Tenv + (2.0 * y[k] - (Tn[k] - Tenv));   /* CN */
-        for (int i = 0; i < n_cs; i++)
-            ht->loss[i] = 0.5 * dt * (face_flux(ht, Tn, H, i, Tenv) + face_flux(ht, T, H, i, Tenv));
+        for (int i = 0; i < n_cs; i++) {   /* section by section: T may be Tn */
+            const double f0 = face_flux(ht, Tn, H, i, Tenv);
+            for (size_t k = (size_t)i * n_z; k < (size_t)(i + 1) * n_z; k++)
+                T[k] = Tenv + (2.0 * y[k] - (Tn[k] - Tenv));   /* CN */
+            ht->loss[i] += 0.5 * dt * (f0 + face_flux(ht, T, H, i, Tenv));
+        }
     } else {
-        for (int i = 0; i < n_cs; i++) ht->loss[i] = delta * face_flux(ht, y, H, i, 0.0);
+        for (int i = 0; i < n_cs; i++) ht->loss[i] += delta * face_flux(ht, y, H, i, 0.0);
         for (size_t k = 0; k < n; k++) T[k] = y[k];     /* second BE half step from y */
         build_rhs(ht, c, T, H, y, 0.0);
         if (lce_sptri_solve(M, y, n_cs, n_z) != 0) return LCE_ELAPACK;
         for (int i = 0; i < n_cs; i++) ht->loss[i] += delta * face_flux(ht, y, H, i, 0.0);
         for (size_t k = 0; k < n; k++) T[k] = Tenv + y[k];
     }
+    return LCE_OK;
+}
+
+/* CN over dt in m equal substeps, m the fewest with x = (dt/m) 2 G_b/(rho c_s h) <= x_sub
+ * (heat.h; that x bounds dt lambda_min); restart damps the first substep only. */
+static int step_cn(lce_heat *ht, double dt, const double *H, int restart)
+{
+    const lce_params *p = ht->p;
+    const size_t n = (size_t)ht->n_cs * (size_t)ht->n_z;
+    const double x = dt * 2.0 * ht->G_b / (p->rho * p->c_s * p->h);
+    const int m = x > ht->x_sub ? (int)fmin(ceil(x / ht->x_sub), 1e6) : 1;
+    for (int i = 0; i < ht->n_cs; i++) ht->loss[i] = 0.0;
+    for (int k = 0; k < m; k++) {
+        int rc = cn_once(ht, dt / m, H, restart && k == 0, k ? ht->T : ht->T_n, ht->T);
+        if (rc != LCE_OK) return rc;
+    }
+    ht->m_sub = m;
     double chk = 0.0;
-    for (size_t k = 0; k < n; k++) chk += T[k];
+    for (size_t k = 0; k < n; k++) chk += ht->T[k];
     return isfinite(chk) ? LCE_OK : LCE_ENAN;
 }
 
@@ -303,12 +325,20 @@ int lce_heat_step(lce_heat *ht, double dt, const double *H, const double *H1, in
     return ht->qs_step ? step_qs(ht, dt, H, H1 ? H1 : H) : step_cn(ht, dt, H, restart);
 }
 
+void lce_heat_set_substep(lce_heat *ht, double x_sub)
+{
+    ht->x_sub = x_sub > 0.0 ? x_sub : INFINITY;
+}
+
 void lce_heat_accept(lce_heat *ht)
 {
     memcpy(ht->T_n, ht->T, (size_t)ht->n_cs * (size_t)ht->n_z * sizeof(double));
     ht->since_jump = ht->since_jump_cur;
     if (ht->qs_step) ht->n_acc_qs++;
-    else ht->n_acc_cn++;
+    else {
+        ht->n_acc_cn++;
+        ht->n_sub += ht->m_sub - 1;
+    }
 }
 
 int lce_heat_describe(const lce_heat *ht, char *buf, size_t len)
@@ -397,6 +427,7 @@ void lce_heat_state(lce_heat *ht, lce_state *st)
     LCE_STATE_L(st, "heat.n_factor", &ht->n_factor, 1);
     LCE_STATE_L(st, "heat.n_acc_qs", &ht->n_acc_qs, 1);
     LCE_STATE_L(st, "heat.n_acc_cn", &ht->n_acc_cn, 1);
+    LCE_STATE_L(st, "heat.n_sub", &ht->n_sub, 1);
 }
 
 void lce_heat_operator(const lce_params *p, int n_z, double *d, double *e, double *bw)

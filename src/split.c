@@ -150,6 +150,7 @@ lce_split *lce_split_alloc(const lce_params *p, int *rc)
     /* effects = chemical: no heat stage, exactly -- T enters the model only through eq. (1) */
     if (s->use_heat && !(s->ht = lce_heat_alloc(p, s->n_all, &why))) goto fail;
     if (s->ht) lce_heat_warnings(s->ht, &s->warn);
+    if (s->ht) lce_heat_set_substep(s->ht, lce_split_heat_xsub(p));
     lce_photo_warnings(p, &s->warn);
     if (p->shadow && (why = lce_split_shade_alloc(s)) != LCE_OK) goto fail;
     if ((why = lce_split_window_alloc(s)) != LCE_OK) goto fail;

@@ -159,6 +159,20 @@ double lce_split_dt_error(const lce_params *p, double dt, double theta_ch)
     return k * dt * dt * kinetic_rate2(p);
 }
 
+/* The heat stage's CN substeps (heat.h lce_heat_set_substep).  CN's error on the slowest,
+ * near-uniform mode of the heat equation (rate lambda <= 2 G_b/(rho c_s h): 2.5 /s for
+ * photostress, where it is the mean temperature that sets the thermal stress) is smooth,
+ * second order in x = lambda dt, and invisible to the controller.  Measured on photostress
+ * (the heat stage's time error alone: the same steps with 1024 heat substeps; docs/
+ * accuracy.md): e = KH_STRESS x_sub^2 of the saturation at most (J = 4000, x_sub = 0.02;
+ * 1000, 4000 at 0.04: 0.0075, 0.015), kept within tol/4. */
+#define KH_STRESS 0.024
+
+double lce_split_heat_xsub(const lce_params *p)
+{
+    return p->tol > 0.0 ? sqrt(0.25 * p->tol / KH_STRESS) : 0.0;
+}
+
 /* The largest step: e(dt) <= tol/2, two significant digits (rounded down), kept at or
  * above dt_min and at most 1e8 steps over the run. */
 static double dt_needed(const lce_params *p, double theta_ch, double tol)
