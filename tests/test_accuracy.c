@@ -383,6 +383,24 @@ START_TEST(fast_cis_kinetics_get_their_step)
 }
 END_TEST
 
+START_TEST(the_heat_stage_keeps_tol_at_photostress_j1000)
+{
+    /* photostress J = 1000 runs CN heat (the two-scale lag bound fails) at the scene's
+     * dt = 0.05 s: x = dt 2 G_b/(rho c_s h) = 0.125 on the slow mode, whose smooth dt^2
+     * error the controller does not see; the split's substeps (x <= 0.032 at tol = 1e-4,
+     * split_tol.c) take it within tol.  Two pulses (t_end 2.4 s), the time error alone
+     * against dt-refined steps: measured 5.63e-5 of the last stress (no substeps: 2.78e-4). */
+    const char *const var[] = {"J=1000", "t_end=2.4", NULL};
+    double dt;
+    int warned;
+    ref_steps("photostress", var);
+    const double e = time_error("photostress", var, &dt, &warned);
+    fprintf(stderr, "photostress J=1000 t_end 2.4 s: time error %.3e of the last stress (tol 1e-4)\n", e);
+    ck_assert_double_le(e, 8e-5);
+    ck_assert_double_eq(dt, 0.05);
+}
+END_TEST
+
 START_TEST(the_scene_defaults_keep_their_step)
 {
     /* bend and photostress (Gamma J = 0.4 /s) need <= 0.097 s and 0.19 s: their dt =
@@ -463,6 +481,7 @@ int main(void)
     tcase_add_test(tc, dynamics_that_miss_the_frequency_target_say_so);
     tcase_add_test(tc, fast_cis_kinetics_get_their_step);
     tcase_add_test(tc, the_scene_defaults_keep_their_step);
+    tcase_add_test(tc, the_heat_stage_keeps_tol_at_photostress_j1000);
     suite_add_tcase(su, tc);
     return check_run(su);
 }

@@ -7,7 +7,9 @@
 #include <string.h>
 
 #include "heat.h"
+#include "linalg.h"
 #include "photochem.h"
+#include "split.h"
 #include "util_check.h"
 
 static lce_params base(int n_z, lce_heat_model m)
@@ -18,6 +20,9 @@ static lce_params base(int n_z, lce_heat_model m)
     p.heat_model = m;
     return p;
 }
+
+/* test_pulsed_substeps: measured 5.03e-4 */
+#define TOL_PULSED 6e-4
 
 static double order(double e1, double e2) { return log(e1 / e2) / log(2.0); }
 
@@ -587,6 +592,100 @@ START_TEST(test_nz_thermal_warning)
 }
 END_TEST
 
+/* Pulsed source across switches against the exact solution of the semi-discrete system
+ * rho c_s theta' = -K theta + bw H (heat.h lce_heat_operator; modes of K, dsygv): photostress'
+ * slab (h = 10 um, h_c = 25, n_z = 4), the source on for 0.2 s, off for 1 s, twice; fixed
+ * steps dt landing on every switch, restart after each.  The error of the layer mean
+ * (the slow mode: it sets the thermal stress), max over the steps relative to its largest
+ * value, into *em; of the profile (relative to max theta) into *ep; T at the end. */
+static void pulsed(double dt, double x_sub, double *em, double *ep, double *Tend)
+{
+    lce_params p = base(4, LCE_HEAT_CN);
+    p.h = 10e-6;
+    p.k_a = 0.2;
+    p.rho = 1200;
+    p.c_s = 1666;
+    p.h_c = 25;
+    p.d = 8e-6;
+    const int n = 4;
+    const double rc = p.rho * p.c_s;
+    double d[4], e[3], bw[4], K[16] = {0}, M[16] = {0}, w[4], S[4], q[4], g[4], th[4];
+    lce_heat_operator(&p, n, d, e, bw);
+    for (int j = 0; j < n; j++) {
+        K[j * n + j] = d[j];
+        if (j < n - 1) K[j * n + j + 1] = K[(j + 1) * n + j] = e[j];
+        M[j * n + j] = 1.0;
+    }
+    lce_dense *dn = lce_dense_alloc(n);
+    ck_assert_int_eq(lce_dense_sygv(dn, n, K, M, w), 0);   /* K: the modes, column-major */
+    lce_dense_free(dn);
+    exp_source(&p, 5e7, S);
+    lce_heat *ht = lce_heat_alloc(&p, 1, NULL);
+    ck_assert_ptr_nonnull(ht);
+    lce_heat_set_substep(ht, x_sub);
+    for (int k = 0; k < n; k++) q[k] = 0.0;
+    const double sw[4] = {0.2, 1.2, 1.4, 2.4};
+    double t = 0.0, mmax = 0.0, tmax = 0.0, dm = 0.0, dp = 0.0, H[4];
+    for (int s = 0; s < 4; s++) {
+        const int on = s % 2 == 0, N = (int)lround((sw[s] - t) / dt);
+        for (int j = 0; j < n; j++) H[j] = on ? S[j] : 0.0;
+        for (int k = 0; k < n; k++) {   /* g = V^T bw H / (rho c_s) */
+            g[k] = 0.0;
+            for (int j = 0; j < n; j++) g[k] += K[k * n + j] * bw[j] * H[j] / rc;
+        }
+        for (int i = 0; i < N; i++) {
+            ck_assert_int_eq(lce_heat_step(ht, dt, H, NULL, i == 0), LCE_OK);
+            lce_heat_accept(ht);
+            double me = 0.0, mn = 0.0;
+            for (int k = 0; k < n; k++) {   /* exact over the step: constant source */
+                const double l = w[k] / rc, a = expm1(-l * dt);
+                q[k] = q[k] * (1.0 + a) - a / l * g[k];
+            }
+            for (int j = 0; j < n; j++) {
+                th[j] = 0.0;
+                for (int k = 0; k < n; k++) th[j] += K[k * n + j] * q[k];
+                me += th[j] / n;
+                mn += (ht->T[j] - p.T_env) / n;
+                tmax = fmax(tmax, fabs(th[j]));
+                dp = fmax(dp, fabs(ht->T[j] - p.T_env - th[j]));
+            }
+            mmax = fmax(mmax, fabs(me));
+            dm = fmax(dm, fabs(mn - me));
+        }
+        t = sw[s];
+    }
+    memcpy(Tend, ht->T, sizeof H);
+    lce_heat_free(ht);
+    *em = dm / mmax;
+    *ep = dp / tmax;
+}
+
+START_TEST(test_pulsed_substeps)
+{
+    /* Without substeps CN (BE-started after each switch, heat.c) is second order on the
+     * slow mode (x = dt 2 G_b/(rho c_s h) = 0.125 at dt = 0.05; measured orders 1.88, 1.94,
+     * 1.97: asked >= 1.85); with the split's x_sub (tol = 1e-4: 0.032) dt = 0.05 takes 4
+     * substeps, exactly the run at dt = 0.0125 (mean error 5.03e-4, without 8.07e-3). */
+    const double dts[4] = {0.05, 0.025, 0.0125, 0.00625};
+    double em[4], ep[4], es, eps, T[4][4], Ts[4];
+    for (int r = 0; r < 4; r++) pulsed(dts[r], 0.0, &em[r], &ep[r], T[r]);
+    lce_params p;
+    lce_params_defaults(&p);
+    p.tol = 1e-4;
+    const double xs = lce_split_heat_xsub(&p);
+    pulsed(0.05, xs, &es, &eps, Ts);
+    fprintf(stderr, "heat pulsed vs exact, mean: dt 0.05..0.00625 %.3g %.3g %.3g %.3g (orders %.2f %.2f "
+                    "%.2f), profile %.3g .. %.3g; x_sub %.3g at dt 0.05: mean %.3g, profile %.3g\n",
+            em[0], em[1], em[2], em[3], order(em[0], em[1]), order(em[1], em[2]), order(em[2], em[3]),
+            ep[0], ep[3], xs, es, eps);
+    for (int r = 0; r < 3; r++)
+        ck_assert_msg(order(em[r], em[r + 1]) >= 1.85, "order %.3f", order(em[r], em[r + 1]));
+    for (int j = 0; j < 4; j++)   /* the same operations in the same order */
+        ck_assert_msg(Ts[j] == T[2][j], "x_sub: T %.17g, the dt/4 run %.17g", Ts[j], T[2][j]);
+    ck_assert_msg(es <= TOL_PULSED, "x_sub: mean error %g", es);
+}
+END_TEST
+
 static Suite *heat_suite(void)
 {
     Suite *s = suite_create("heat");
@@ -602,6 +701,7 @@ static Suite *heat_suite(void)
     tcase_add_test(tc, test_two_scale_keeps_the_thermal_curvature);
     tcase_add_test(tc, test_auto_choice_and_factors);
     tcase_add_test(tc, test_nz_thermal_warning);
+    tcase_add_test(tc, test_pulsed_substeps);
     suite_add_tcase(s, tc);
     return s;
 }
