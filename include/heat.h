@@ -7,7 +7,8 @@
  *             discontinuity of the source (restart = 1: two BE steps of dt/2, the
  *             Rannacher start; monotone, see heat.c; also taken for every step with
  *             dt > rho c_s h/G_b, where CN would let the slowest mode oscillate,
- *             G_b = 1/(dz/(2 k_a) + 1/h_c));
+ *             G_b = 1/(dz/(2 k_a) + 1/h_c)); in equal substeps where the split
+ *             asks (lce_heat_set_substep: the slow mode's error, second order in dt);
  *   TWO-SCALE the lumped model with the quasi-steady profile added back: the slow,
  *             near-uniform mode (the mean T_m) integrated exactly over the step,
  *             every faster mode slaved to the source,
@@ -67,8 +68,6 @@ typedef struct {
     long n_acc_qs, n_acc_cn;   /* accepted steps taken with TWO-SCALE / CN */
     double x_sub;              /* CN substeps: largest (dt/m) 2 G_b/(rho c_s h) per substep
                                   (lce_heat_set_substep; INFINITY: one step) */
-    int m_sub;                 /* substeps of the last CN step */
-    long n_sub;                /* accepted CN substeps beyond one per step */
 } lce_heat;
 
 /* T = T_0 everywhere; all memory is taken here.  NULL on failure, with the reason in *rc

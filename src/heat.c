@@ -23,6 +23,9 @@
  * Where dt > rho c_s h/G_b (then CN would flip the sign of the slowest, near-uniform
  * mode: dt lambda_min > 2) every step takes the BE path.
  * H is the time average of the source over the step, so b is exact in time.
+ * Substeps (lce_heat_set_substep): CN's error on the slowest mode is second order in
+ * x = dt 2 G_b/(rho c_s h) >= dt lambda_min, smooth (no ringing) and unseen by the
+ * controller; a step is taken as the fewest m equal CN steps with x/m <= x_sub, H held.
  *
  * TWO-SCALE (heat_model = lumped; auto away from source jumps).  The slowest mode of K
  * is near-uniform (rate 2 Bi/t_diff), every other one decays at >= 8/t_diff (discrete,
@@ -309,7 +312,6 @@ static int step_cn(lce_heat *ht, double dt, const double *H, int restart)
         int rc = cn_once(ht, dt / m, H, restart && k == 0, k ? ht->T : ht->T_n, ht->T);
         if (rc != LCE_OK) return rc;
     }
-    ht->m_sub = m;
     double chk = 0.0;
     for (size_t k = 0; k < n; k++) chk += ht->T[k];
     return isfinite(chk) ? LCE_OK : LCE_ENAN;
@@ -335,10 +337,7 @@ void lce_heat_accept(lce_heat *ht)
     memcpy(ht->T_n, ht->T, (size_t)ht->n_cs * (size_t)ht->n_z * sizeof(double));
     ht->since_jump = ht->since_jump_cur;
     if (ht->qs_step) ht->n_acc_qs++;
-    else {
-        ht->n_acc_cn++;
-        ht->n_sub += ht->m_sub - 1;
-    }
+    else ht->n_acc_cn++;
 }
 
 int lce_heat_describe(const lce_heat *ht, char *buf, size_t len)
@@ -427,7 +426,6 @@ void lce_heat_state(lce_heat *ht, lce_state *st)
     LCE_STATE_L(st, "heat.n_factor", &ht->n_factor, 1);
     LCE_STATE_L(st, "heat.n_acc_qs", &ht->n_acc_qs, 1);
     LCE_STATE_L(st, "heat.n_acc_cn", &ht->n_acc_cn, 1);
-    LCE_STATE_L(st, "heat.n_sub", &ht->n_sub, 1);
 }
 
 void lce_heat_operator(const lce_params *p, int n_z, double *d, double *e, double *bw)
