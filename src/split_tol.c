@@ -49,7 +49,7 @@ static int on_command_line(const lce_params *p, const char *name)
 /* The largest |spontaneous curvature| (chemical part) of one column under the full J over
  * t_end: steps growing geometrically from 1e-6 t_end (with decay = off n_c depends on the
  * fluence only, and the update is exact for any step).  One allocation, freed here. */
-static double kappa_light_max(const lce_params *p, int n_z)
+static double kappa_light_max(const lce_params *p, int n_z, double *rate0)
 {
     lce_params q = *p;
     q.n_z = n_z < 16 ? 16 : n_z;
@@ -67,6 +67,7 @@ static double kappa_light_max(const lce_params *p, int n_z)
         double eb, ks;
         lce_photo_strain(&q, 1, q.n_z, ph->nc0, NULL, &eb, &ks);
         km = fmax(km, fabs(ks));
+        if (rate0 && t == 0.0) *rate0 = fabs(ks) / dt;   /* the rate at t = 0+ (n_c ~ Gamma J t) */
         t += dt;
         dt *= 1.05;
     }
@@ -80,7 +81,7 @@ static double turning(const lce_params *p, double *chem)
     double th = 0.0;
     *chem = 0.0;
     if (p->effects != LCE_FX_THERMAL && p->J > 0.0 && p->Gamma > 0.0) {
-        const double k = kappa_light_max(p, p->n_z);
+        const double k = kappa_light_max(p, p->n_z, NULL);
         if (k < 0.0) return -1.0;
         th += *chem = k * p->L * (p->lit_to - p->lit_from);
     }
@@ -210,6 +211,135 @@ static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, cha
     return LCE_OK;
 }
 
+/* ---- dynamics: the free vibration's phase ------------------------------------------ */
+
+/* inertia = on: the light's onset (and a start that is not the equilibrium) excites the
+ * first bending mode, undamped without damping/eta, for the whole run.  The error on the
+ * tip is its phase drift: amplitude A times w1 t_end times the period error, where the
+ * trapezoid-family steps (Newmark, generalized-alpha) lengthen a period by (w1 dt)^2/12
+ * and the linear elements on a uniform mesh shorten it by SPACE_C/n_s^2 (docs/stability.md:
+ * 0.1221 on 32-128 elements, 0.118 at 6).  Opposite signs, but the bound adds them: the
+ * budget tol/2, half to the steps and half to the elements (the cheapest split, as the
+ * cost goes with n_s/dt).  A, an a-priori bound [L]:
+ *   light, per edge (the onset at t = 0; each pulse edge again): the chemical curvature's
+ *     rate at t = 0+ (one column under the full J) over w1, and the thermal gradient's
+ *     curvature kappa_th0 whole (it sets up in the through-thickness diffusion time, far
+ *     below a period), times the lever of the lit part on the tip, ((1-a)^2 - (1-b)^2)/2 L;
+ *   release: the arc of tip_angle0 (|tip_angle0|/2 L), the static deflection under gravity
+ *     (rho A g L^4/(8 EI) + m_tip g L^3/(3 EI)) and the tip force (F L^3/(3 EI)).
+ * Measured (bend, t = 0.5 s, n_s = 48, dt = 1e-4 against the quasi-static run): the tip's
+ * vibration 4.31e-3 L against A = ... */
+#define SPACE_C 0.1221
+#define US_PER_ES 2.3          /* measured CPU per element-step (bend, n_s = 96..272) */
+#define LONG_RUN (10.0 / (US_PER_ES * 1e-6))   /* element-steps of ~10 s */
+
+double lce_split_omega1(const lce_params *p)
+{
+    const double A = p->w * p->h, EI = p->E * p->w * p->h * p->h * p->h / 12.0, L = p->L;
+    return p->bc == LCE_BC_CLAMPED_CLAMPED ? 22.37 * sqrt(EI / (p->rho * A)) / (L * L)
+                                           : sqrt(3.0 * EI / (L * L * L * (0.2357 * p->rho * A * L + p->tip_mass)));
+}
+
+double lce_split_period_steps(const lce_params *p, double dt)
+{
+    const double wd = lce_split_omega1(p) * dt;
+    return wd * wd / 12.0;
+}
+
+double lce_split_period_elements(int n_s) { return SPACE_C / ((double)n_s * n_s); }
+
+double lce_split_vib_amplitude(const lce_params *p)
+{
+    const double w1 = lce_split_omega1(p), L = p->L, EI = p->E * p->w * p->h * p->h * p->h / 12.0;
+    const double lever = 0.5 * ((1.0 - p->lit_from) * (1.0 - p->lit_from) - (1.0 - p->lit_to) * (1.0 - p->lit_to));
+    double light = 0.0;
+    if (p->J > 0.0) {
+        if (p->effects != LCE_FX_THERMAL && p->Gamma > 0.0) {
+            double rate = 0.0;
+            if (kappa_light_max(p, p->n_z, &rate) < 0.0) return -1.0;
+            light += rate * L * lever / w1;
+        }
+        if (p->effects != LCE_FX_CHEMICAL) light += lce_heat_kappa_th0(p) * L * lever;
+    }
+    double edges = 1.0;
+    if (p->pulse_on > 0.0 && p->pulse_off > 0.0) edges = 2.0 * ceil(p->t_end / (p->pulse_on + p->pulse_off));
+    double rel = 0.5 * fabs(p->tip_angle0);
+    rel += fabs(p->gravity) * (p->rho * p->w * p->h * L * L * L / 8.0 + p->tip_mass * L * L / 3.0) / EI;
+    rel += hypot(p->tip_force_x, p->tip_force_y) * L * L / (3.0 * EI);
+    return edges * light + rel;
+}
+
+double lce_split_vib_error(const lce_params *p, double amp, double dt_eff, int n_s)
+{
+    const double pe = lce_split_period_steps(p, dt_eff) + (p->mesh_grade == 1.0 ? lce_split_period_elements(n_s) : 0.0);
+    return amp * lce_split_omega1(p) * p->t_end * pe;
+}
+
+int lce_split_vib_applies(const lce_params *p)
+{
+    return p->inertia && p->tol > 0.0 && p->bc == LCE_BC_CLAMPED_FREE && p->mesh_grade == 1.0 &&
+           (p->adapt || on_command_line(p, "adapt"));
+}
+
+/* The step and the elements that keep the phase error within tol/2, half each:
+ * (w1 dt)^2/12 <= B/2, SPACE_C/n_s^2 <= B/2, B = tol/2 / (A w1 t_end).  dt to two
+ * significant digits, rounded down. */
+void lce_split_vib_needs(const lce_params *p, double amp, double *dt, int *n_s)
+{
+    const double w1 = lce_split_omega1(p);
+    const double share = 0.25 * p->tol / (fmax(amp, 1e-300) * w1 * p->t_end);
+    double d = sqrt(12.0 * share) / w1;
+    const double dec = pow(10.0, floor(log10(d)) - 1.0);
+    d = floor(d / dec * (1.0 + 1e-12)) * dec;
+    *dt = fmax(d, fmax(p->dt_min, 1e-8 * p->t_end));
+    const double n = sqrt(SPACE_C / share);
+    *n_s = !(n > 1.0) ? 1 : n >= 4096.0 ? 4096 : (int)ceil(n);
+}
+
+/* Where lce_split_vib_applies and adapt = on: n_s raised and the dt ceiling lowered to
+ * what the phase budget asks for; a value set on the command line is taken (the run's
+ * period_warning, split_window.c, says it when coarse).  The run's cost said when long. */
+static int choose_vib(const lce_params *in, lce_params *out, lce_warnings *w, char *buf, size_t len, size_t *o)
+{
+    const double amp = lce_split_vib_amplitude(out);
+    if (amp < 0.0) return LCE_ENOMEM;
+    double dtn;
+    int nsn;
+    lce_split_vib_needs(out, amp, &dtn, &nsn);
+    const int order = lce_rod_default_order(out);
+    double th = turning(out, &(double){0.0});
+    if (th < 0.0) return LCE_ENOMEM;
+    const int nsq = ns_needed(th, order, in->tol);
+    if (nsq > nsn) nsn = nsq;
+    if ((double)nsn * out->n_z > 4e6) nsn = (int)(4e6 / out->n_z);
+    const double f1 = lce_split_omega1(out) / 6.283185307179586;
+    lce_fmt_put(buf, len, o, "; vibration ~%.2g L at %.4g Hz over %g s", amp, f1, in->t_end);
+    if (on_command_line(in, "n_s") || in->n_s >= nsn)
+        lce_fmt_put(buf, len, o, "; n_s %d as set (needs %d)", in->n_s, nsn);
+    else {
+        out->n_s = nsn;
+        lce_fmt_put(buf, len, o, "; n_s %d -> %d (its share of the phase)", in->n_s, nsn);
+        if (order == 2 && in->quad_s == 2 && !on_command_line(in, "quad_s")) {
+            out->quad_s = 1;
+            lce_fmt_put(buf, len, o, "; quad_s 2 -> 1");
+        }
+    }
+    if (on_command_line(in, "dt") || in->dt <= dtn)
+        lce_fmt_put(buf, len, o, "; dt %g s as set (needs <= %.2g s)", in->dt, dtn);
+    else {
+        out->dt = dtn;
+        lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (its share)", in->dt, dtn);
+    }
+    /* the cost: element-steps; ~2.3 us each on the reference machine (bend, n_s = 96..272) */
+    const double es = out->t_end / out->dt * out->n_s;
+    if (es > LONG_RUN && w && (out->n_s != in->n_s || out->dt != in->dt))
+        lce_warn_add(w, "tol = %g with inertia = on: %.2g steps of %d elements keep the vibration's phase "
+                        "(~%.0f s of CPU at ~2.3 us per element-step); the cost goes with 1/tol (tol = %g: "
+                        "~%.0f s)", in->tol, out->t_end / out->dt, out->n_s, es * US_PER_ES * 1e-6,
+                     10.0 * in->tol, es * US_PER_ES * 1e-7);
+    return LCE_OK;
+}
+
 int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, char *buf, size_t len)
 {
     *out = *in;
@@ -230,6 +360,8 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
         out->n_z = nzn;
         lce_fmt_put(buf, len, &o, "n_z %d -> %d (%s)", in->n_z, nzn, why);
     }
+    /* dynamics with adapt = on: n_s and dt from the free vibration's phase */
+    if (lce_split_vib_applies(in) && in->adapt) return choose_vib(in, out, w, buf, len, &o);
     /* n_s: quasi-static clamped-free on a uniform mesh, from the method's order */
     if (in->inertia || in->bc != LCE_BC_CLAMPED_FREE || in->mesh_grade != 1.0) {
         lce_fmt_put(buf, len, &o, "; n_s %d as set (no error model: %s)", in->n_s,

@@ -67,39 +67,43 @@ void lce_split_window_record(lce_split *s)
     lce_osc_rec_push(s->win, s->t, r->y[s->n_s], r->E_kin, r->W_light, r->W_diss, r->W_num);
 }
 
-/* The period error of the steps taken and of the elements, said where it misses the
- * dynamic scenes' frequency target (1e-3, with a factor 2).  Time: the trapezoid-family
- * steps (Newmark, generalized-alpha) lengthen a period by (w dt)^2/12, so the run's mean
- * is w^2 sum(dt^3)/(12 t), for the first bending mode w (Rayleigh: w^2 = 3 EI/(L^3 (0.2357
- * rho A L + m_tip)), 1.5 % above the exact clamped-free 3.516^2 EI/(rho A L^4);
- * clamped-clamped 22.37).  Space (uniform mesh): the linear elements' first mode is
- * 0.117/n_s^2 too high (bend in the dark, lcebeam stability: 18.7143, 18.6687, 18.6570 Hz
- * at n_s = 6, 12, 24 against 18.6533 at 96; second order).  Over the run the phase drifts
- * by w t times the sum. */
+/* The period error of the steps taken and of the elements (split_tol.c: the trapezoid-
+ * family steps lengthen the first mode's period by (w1 dt)^2/12, so the run's mean is
+ * w1^2 sum(dt^3)/(12 t); linear elements on a uniform mesh shorten it by 0.1221/n_s^2),
+ * said where it misses the dynamic scenes' frequency target (1e-3, with a factor 2) or,
+ * where tol judges the run (lce_split_vib_applies: adapt = on, or set on the command
+ * line), where the tip error bound A w1 t (sum) exceeds tol.  The knobs: the frequency
+ * target's (each part to a quarter of it), or what tol/2 asks for. */
 #define PERIOD_MAX 5e-4
-#define SPACE_C 0.117
 static void period_warning(lce_split *s)
 {
     const lce_params *p = s->p;
-    const double A = p->w * p->h, EI = p->E * p->w * p->h * p->h * p->h / 12.0, L = p->L;
-    const double w1 = p->bc == LCE_BC_CLAMPED_CLAMPED
-                          ? 22.37 * sqrt(EI / (p->rho * A)) / (L * L)
-                          : sqrt(3.0 * EI / (L * L * L * (0.2357 * p->rho * A * L + p->tip_mass)));
+    const double w1 = lce_split_omega1(p);
     if (!(s->t > 0.0) || !(w1 > 0.0)) return;
     const double pt = w1 * w1 * s->st.dt3_sum / (12.0 * s->t);
-    const double ps = p->mesh_grade == 1.0 ? SPACE_C / ((double)s->n_s * s->n_s) : 0.0;
-    if (pt + ps <= PERIOD_MAX) return;
-    /* each part to a quarter of the bound */
-    const double dt_ok = sqrt(12.0 * 0.25 * PERIOD_MAX) / w1;
-    const int ns_ok = (int)ceil(sqrt(SPACE_C / (0.25 * PERIOD_MAX)));
+    const double ps = p->mesh_grade == 1.0 ? lce_split_period_elements(s->n_s) : 0.0;
+    const double amp = lce_split_vib_applies(p) ? lce_split_vib_amplitude(p) : -1.0;
+    const double e = amp >= 0.0 ? amp * w1 * s->t * (pt + ps) : 0.0;
+    const int tol_miss = amp >= 0.0 && e > p->tol;
+    if (pt + ps <= PERIOD_MAX && !tol_miss) return;
+    double dt_ok = sqrt(12.0 * 0.25 * PERIOD_MAX) / w1, pt_ok = 0.25 * PERIOD_MAX, ps_ok = pt_ok;
+    int ns_ok = (int)ceil(sqrt(lce_split_period_elements(1) / (0.25 * PERIOD_MAX)));
+    char tip[96] = "";
+    if (amp >= 0.0) {
+        lce_split_vib_needs(p, amp, &dt_ok, &ns_ok);
+        pt_ok = lce_split_period_steps(p, dt_ok);
+        ps_ok = lce_split_period_elements(ns_ok);
+        snprintf(tip, sizeof tip, "; free vibration up to ~%.1e L: expect up to ~%.0e L on the tip (tol = %g)", amp,
+                 e, p->tol);
+    }
     char dt_txt[64] = "", ns_txt[64] = "";
-    if (pt > 0.25 * PERIOD_MAX) snprintf(dt_txt, sizeof dt_txt, " adapt = off and dt <= %.2g s", dt_ok);
-    if (ps > 0.25 * PERIOD_MAX) snprintf(ns_txt, sizeof ns_txt, "%s n_s >= %d", dt_txt[0] ? " and" : "", ns_ok);
+    if (pt > pt_ok) snprintf(dt_txt, sizeof dt_txt, " %sdt <= %.2g s", amp >= 0.0 ? "" : "adapt = off and ", dt_ok);
+    if (ps > ps_ok) snprintf(ns_txt, sizeof ns_txt, "%s n_s >= %d", dt_txt[0] ? " and" : "", ns_ok);
     lce_warn_add(&s->warn, "inertia = on: the first bending mode's (%.4g Hz) period is ~%.1e long from the "
-                           "steps taken (up to %.3g s), ~%.1e from the %d elements: ~%.2g rad of phase over "
-                           "the run (frequency target 1e-3); set%s%s",
-                 w1 / 6.283185307179586, pt, s->st.dt_max_used, ps, s->n_s, w1 * s->t * (pt + ps), dt_txt,
-                 ns_txt);
+                           "steps taken (up to %.3g s), ~%.1e short from the %d elements: ~%.2g rad of phase "
+                           "over the run%s; set%s%s%s",
+                 w1 / 6.283185307179586, pt, s->st.dt_max_used, ps, s->n_s, w1 * s->t * (pt + ps), tip, dt_txt,
+                 ns_txt, amp >= 0.0 ? " (or leave them to tol)" : " (frequency target 1e-3)");
 }
 
 void lce_split_window_finish(lce_split *s)
