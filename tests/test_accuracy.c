@@ -444,24 +444,73 @@ static int warned_period(const char *scene, const char *const *sets)
 START_TEST(dynamics_that_miss_the_frequency_target_say_so)
 {
     /* bend with inertia = on: an undamped vibration (amplitude 4.3e-3 L, 18.7 Hz) whose
-     * tip cannot be held within 1e-4 L over 30 s at any affordable cost (the phase within
-     * 0.023 rad over 560 periods: dt ~7e-5 s and n_s ~100; the full-model reference itself,
-     * dt 1.25e-4 s and n_s 96, is 2.5e-4 L from its half); measured 7.7e-3 L at the scene's
-     * adaptive steps and 6 elements.  It must say so, naming dt and n_s; oscill at its
-     * defaults (fixed 5e-4 s steps, graded mesh: frequency 1.7e-4 against the full model)
-     * must not. */
+     * phase drifts with the period errors of the steps and of the elements.  With adapt = on
+     * tol takes n_s and dt (split_tol.c: t_end = 1 s, 53 elements, 1.9e-4 s): no warning.
+     * Keys set on the command line are taken, and said when the tip bound misses tol:
+     * 12 elements (0.1221/12^2 = 8.5e-4: ~5e-4 L), or adapt = off with 1e-4 s steps on the
+     * scene's 6 elements (3.4e-3: ~2e-3 L).  oscill at its defaults (adapt = off in the
+     * scene, fixed 5e-4 s steps, graded mesh: frequency 1.7e-4 against the full model)
+     * is judged on the frequency target only, and meets it. */
     const char *const bi[] = {"inertia=on", "t_end=1", NULL};
     const char *const os[] = {"t_end=1", NULL};
-    /* each part alone: the adaptive steps on 48 elements (0.117/48^2 = 5e-5), fixed
-     * 1e-4 s steps ((w dt)^2/12 = 1.2e-5) on the scene's 6 elements (3.3e-3) */
-    const char *const bt[] = {"inertia=on", "t_end=1", "n_s=48", NULL};
+    const char *const bt[] = {"inertia=on", "t_end=1", "n_s=12", NULL};
     const char *const bs[] = {"inertia=on", "t_end=1", "adapt=off", "dt=1e-4", NULL};
     const char *const bok[] = {"inertia=on", "t_end=0.2", "adapt=off", "dt=1e-4", "n_s=48", NULL};
-    ck_assert_int_eq(warned_period("bend", bi), 1);
+    ck_assert_int_eq(warned_period("bend", bi), 0);
     ck_assert_int_eq(warned_period("bend", bt), 1);
     ck_assert_int_eq(warned_period("bend", bs), 1);
     ck_assert_int_eq(warned_period("bend", bok), 0);
     ck_assert_int_eq(warned_period("oscill", os), 0);
+}
+END_TEST
+
+START_TEST(the_vibration_bound_holds_the_light_onset)
+{
+    /* The amplitude tol's choice rests on (split_tol.c: the chemical curvature's rate at
+     * t = 0+ over w1, plus the thermal gradient's whole curvature, times the lit lever):
+     * bend's tip with inertia = on against the quasi-static run on the same elements,
+     * 0.5 s (9 periods), where the phase errors are small.  Measured 4.31e-3 L (the first
+     * mode takes 0.89 of v0/w1, the exact w1 is 1.5 % below Rayleigh's) against the bound
+     * 4.8e-3 L. */
+    const char *const dyn[] = {"inertia=on", "t_end=0.5", "dt_out=1e-3", "n_s=48", "adapt=off", "dt=1e-4", NULL};
+    const char *const qs[] = {"t_end=0.5", "dt_out=1e-3", "n_s=48", NULL};
+    lce_split *s = NULL;
+    run_hist("bend", dyn, &HA, &s);
+    const double L = lce_split_params(s)->L, bound = lce_split_vib_amplitude(lce_split_params(s));
+    lce_split_free(s);
+    run_hist("bend", qs, &HB, NULL);
+    const double meas = tip_diff(&HA, &HB, L, NULL);
+    fprintf(stderr, "bend onset: vibration %.3e L, bound %.3e L (ratio %.3f)\n", meas, bound, bound / meas);
+    ck_assert_double_le(meas, bound);
+    ck_assert_double_le(bound, 1.2 * meas);
+}
+END_TEST
+
+START_TEST(the_shortened_bend_with_inertia_keeps_tol)
+{
+    /* bend with inertia = on over 2 s (37 periods): the run tol chooses (75 elements,
+     * 1.3e-4 s) against one refined twice in both (150, 6.5e-5 s: its own error, from a
+     * 4x run, 1.8e-5 L).  Measured 2.7e-5 L against the bound A w1 t (period errors) of
+     * 5e-5 L; the first mode's part ~1e-5 L (the steps' and the elements' period errors
+     * have opposite signs), the rest the second mode (117 Hz, 1.4 % of the amplitude,
+     * whose phase error the bound does not count). */
+    const char *const run[] = {"inertia=on", "t_end=2", "dt_out=0.002", NULL};
+    const char *const ref[] = {"inertia=on", "t_end=2", "dt_out=0.002", "n_s=150", "quad_s=1", "dt=6.5e-5", NULL};
+    lce_split *s = NULL;
+    run_hist("bend", run, &HA, &s);
+    const lce_params *q = lce_split_params(s);
+    ck_assert_int_eq(q->n_s, 75);
+    ck_assert_double_eq_tol(q->dt, 1.3e-4, 1e-18);
+    const double amp = lce_split_vib_amplitude(q), w1 = lce_split_omega1(q), t = lce_split_time(s);
+    const double pt = w1 * w1 * s->st.dt3_sum / (12.0 * t), L = q->L;
+    const double bound = amp * w1 * t * (pt + lce_split_period_elements(q->n_s));
+    lce_split_free(s);
+    run_hist("bend", ref, &HB, NULL);
+    const double meas = tip_diff(&HA, &HB, L, NULL);
+    fprintf(stderr, "bend inertia = on, 2 s: tip error %.3e L against the refined run, bound %.3e L (ratio %.2f), tol %g\n",
+            meas, bound, bound / meas, q->tol);
+    ck_assert_double_le(bound, 0.5 * q->tol * (1.0 + 1e-9));
+    ck_assert_double_le(meas, bound);
 }
 END_TEST
 
@@ -479,6 +528,8 @@ int main(void)
     tcase_add_test(tc, thick_beams_get_the_layers_of_their_optical_thickness);
     tcase_add_test(tc, a_coarse_n_s_set_on_the_command_line_is_said);
     tcase_add_test(tc, dynamics_that_miss_the_frequency_target_say_so);
+    tcase_add_test(tc, the_vibration_bound_holds_the_light_onset);
+    tcase_add_test(tc, the_shortened_bend_with_inertia_keeps_tol);
     tcase_add_test(tc, fast_cis_kinetics_get_their_step);
     tcase_add_test(tc, the_scene_defaults_keep_their_step);
     tcase_add_test(tc, the_heat_stage_keeps_tol_at_photostress_j1000);
