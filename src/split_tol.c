@@ -15,7 +15,9 @@
  * (unless set on the command line): the same order at half the cross-sections.
  * dt (quasi-static, decay = on): the largest step the cis update's measured second-order
  * error model allows (choose_dt below); same policy: the scene's dt is a ceiling lowered
- * where the variant needs it, a dt set on the command line is taken (a warning if coarse). */
+ * where the variant needs it, a dt set on the command line is taken (a warning if coarse).
+ * Dynamics (inertia = on, adapt = on, clamped-free, uniform mesh): n_s and the dt ceiling
+ * from the first mode's phase drift over the run (choose_vib below). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -227,8 +229,11 @@ static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, cha
  *     below a period), times the lever of the lit part on the tip, ((1-a)^2 - (1-b)^2)/2 L;
  *   release: the arc of tip_angle0 (|tip_angle0|/2 L), the static deflection under gravity
  *     (rho A g L^4/(8 EI) + m_tip g L^3/(3 EI)) and the tip force (F L^3/(3 EI)).
- * Measured (bend, t = 0.5 s, n_s = 48, dt = 1e-4 against the quasi-static run): the tip's
- * vibration 4.31e-3 L against A = ... */
+ * Measured (test_accuracy: bend, 0.5 s, n_s = 48, dt = 1e-4 against the quasi-static run):
+ * the tip's vibration 4.31e-3 L against A = 4.81e-3 L (the first mode takes 0.89 of v0/w1).
+ * The second mode (6.27 w1, 1.4 % of the onset's amplitude, 8 % of a release's) is not
+ * counted: its phase error is 39x the first's per step, bend's 2 s and 30 s runs at this
+ * choice measure it at ~3e-5 L (docs/accuracy.md), inside the spare half of tol. */
 #define SPACE_C 0.1221
 #define US_PER_ES 2.3          /* measured CPU per element-step (bend, n_s = 96..272) */
 #define LONG_RUN (10.0 / (US_PER_ES * 1e-6))   /* element-steps of ~10 s */
