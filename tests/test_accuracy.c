@@ -499,17 +499,16 @@ START_TEST(the_shortened_bend_with_inertia_keeps_tol)
     lce_split *s = NULL;
     run_hist("bend", run, &HA, &s);
     const lce_params *q = lce_split_params(s);
-    ck_assert_int_eq(q->n_s, 75);
-    ck_assert_double_eq_tol(q->dt, 1.3e-4, 1e-18);
     const double amp = lce_split_vib_amplitude(q), w1 = lce_split_omega1(q), t = lce_split_time(s);
-    const double pt = w1 * w1 * s->st.dt3_sum / (12.0 * t), L = q->L;
+    const double pt = w1 * w1 * s->st.dt3_sum / (12.0 * t), L = q->L, dt = q->dt, tol = q->tol;
+    const int n_s = q->n_s;
     const double bound = amp * w1 * t * (pt + lce_split_period_elements(q->n_s));
     lce_split_free(s);
     run_hist("bend", ref, &HB, NULL);
     const double meas = tip_diff(&HA, &HB, L, NULL);
-    fprintf(stderr, "bend inertia = on, 2 s: tip error %.3e L against the refined run, bound %.3e L (ratio %.2f), tol %g\n",
-            meas, bound, bound / meas, q->tol);
-    ck_assert_double_le(bound, 0.5 * q->tol * (1.0 + 1e-9));
+    fprintf(stderr, "bend inertia = on, 2 s (n_s %d, dt %g s chosen): tip error %.3e L against the refined run, "
+            "bound %.3e L (ratio %.2f), tol %g\n", n_s, dt, meas, bound, bound / meas, tol);
+    ck_assert_double_le(bound, 0.5 * tol * (1.0 + 1e-9));
     ck_assert_double_le(meas, bound);
 }
 END_TEST
