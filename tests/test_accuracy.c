@@ -447,18 +447,21 @@ START_TEST(dynamics_that_miss_the_frequency_target_say_so)
      * phase drifts with the period errors of the steps and of the elements.  With adapt = on
      * tol takes n_s and dt (split_tol.c: t_end = 1 s, 53 elements, 1.9e-4 s): no warning.
      * Keys set on the command line are taken, and said when the tip bound misses tol:
-     * 12 elements (0.1221/12^2 = 8.5e-4: ~5e-4 L), or adapt = off with 1e-4 s steps on the
-     * scene's 6 elements (3.4e-3: ~2e-3 L).  oscill at its defaults (adapt = off in the
+     * 12 elements (0.1221/12^2 = 8.5e-4: ~5e-4 L), adapt = off with 1e-4 s steps on the
+     * scene's 6 elements (3.4e-3: ~2e-3 L), or adaptive steps up to 1e-3 s on 100 elements
+     * (the steps' part alone).  oscill at its defaults (adapt = off in the
      * scene, fixed 5e-4 s steps, graded mesh: frequency 1.7e-4 against the full model)
      * is judged on the frequency target only, and meets it. */
     const char *const bi[] = {"inertia=on", "t_end=1", NULL};
     const char *const os[] = {"t_end=1", NULL};
     const char *const bt[] = {"inertia=on", "t_end=1", "n_s=12", NULL};
     const char *const bs[] = {"inertia=on", "t_end=1", "adapt=off", "dt=1e-4", NULL};
+    const char *const bd[] = {"inertia=on", "t_end=1", "n_s=100", "dt=1e-3", NULL};
     const char *const bok[] = {"inertia=on", "t_end=0.2", "adapt=off", "dt=1e-4", "n_s=48", NULL};
     ck_assert_int_eq(warned_period("bend", bi), 0);
     ck_assert_int_eq(warned_period("bend", bt), 1);
     ck_assert_int_eq(warned_period("bend", bs), 1);
+    ck_assert_int_eq(warned_period("bend", bd), 1);
     ck_assert_int_eq(warned_period("bend", bok), 0);
     ck_assert_int_eq(warned_period("oscill", os), 0);
 }
