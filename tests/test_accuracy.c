@@ -486,6 +486,23 @@ START_TEST(the_vibration_bound_holds_the_light_onset)
     fprintf(stderr, "bend onset: vibration %.3e L, bound %.3e L (ratio %.3f)\n", meas, bound, bound / meas);
     ck_assert_double_le(meas, bound);
     ck_assert_double_le(bound, 1.2 * meas);
+    /* Pulsed at 1.5 periods on, 1.5 off: every edge's kick adds in phase (7 edges in
+     * 0.5 s; the bound counts 2 ceil(t_end/period) = 8): measured 2.7e-2 L, bound 3.8e-2. */
+    char on[48], off[48];
+    const double P = 1.5 / 18.65;
+    snprintf(on, sizeof on, "pulse_on=%.17g", P);
+    snprintf(off, sizeof off, "pulse_off=%.17g", P);
+    const char *const pdyn[] = {"inertia=on", "t_end=0.5", "dt_out=1e-3", "n_s=48", "adapt=off", "dt=1e-4", on, off, NULL};
+    const char *const pqs[] = {"t_end=0.5", "dt_out=1e-3", "n_s=48", on, off, NULL};
+    run_hist("bend", pdyn, &HA, &s);
+    const double pbound = lce_split_vib_amplitude(lce_split_params(s));
+    lce_split_free(s);
+    run_hist("bend", pqs, &HB, NULL);
+    const double pmeas = tip_diff(&HA, &HB, L, NULL);
+    fprintf(stderr, "bend pulsed in resonance: vibration %.3e L, bound %.3e L (ratio %.3f)\n", pmeas, pbound,
+            pbound / pmeas);
+    ck_assert_double_le(pmeas, pbound);
+    ck_assert_double_le(pbound, 1.5 * pmeas);
 }
 END_TEST
 
