@@ -235,7 +235,7 @@ static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, cha
  * counted: its phase error is 39x the first's per step, bend's 2 s and 30 s runs at this
  * choice measure it at ~3e-5 L (docs/accuracy.md), inside the spare half of tol. */
 #define SPACE_C 0.1221
-#define US_PER_ES 2.3          /* measured CPU per element-step (bend, n_s = 96..272) */
+#define US_PER_ES 1.6   /* CPU per element-step: bend 30 s at tol's choice, 394 s for 857406 steps of 290 (2.0e4 instructions each, callgrind) */
 #define LONG_RUN (10.0 / (US_PER_ES * 1e-6))   /* element-steps of ~10 s */
 
 double lce_split_omega1(const lce_params *p)
@@ -335,12 +335,12 @@ static int choose_vib(const lce_params *in, lce_params *out, lce_warnings *w, ch
         out->dt = dtn;
         lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (its share)", in->dt, dtn);
     }
-    /* the cost: element-steps; ~2.3 us each on the reference machine (bend, n_s = 96..272) */
+    /* the cost: element-steps */
     const double es = out->t_end / out->dt * out->n_s;
     if (es > LONG_RUN && w && (out->n_s != in->n_s || out->dt != in->dt))
         lce_warn_add(w, "tol = %g with inertia = on: %.2g steps of %d elements keep the vibration's phase "
-                        "(~%.0f s of CPU at ~2.3 us per element-step); the cost goes with 1/tol (tol = %g: "
-                        "~%.0f s)", in->tol, out->t_end / out->dt, out->n_s, es * US_PER_ES * 1e-6,
+                        "(~%.0f s of CPU at ~%.1f us per element-step); the cost goes with 1/tol (tol = %g: "
+                        "~%.0f s)", in->tol, out->t_end / out->dt, out->n_s, es * US_PER_ES * 1e-6, US_PER_ES,
                      10.0 * in->tol, es * US_PER_ES * 1e-7);
     return LCE_OK;
 }
