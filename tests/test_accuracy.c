@@ -467,6 +467,34 @@ START_TEST(dynamics_that_miss_the_frequency_target_say_so)
 }
 END_TEST
 
+START_TEST(a_long_dynamic_choice_says_its_cost)
+{
+    /* bend with inertia = on over its 30 s: tol's choice (290 elements, 3.5e-5 s: 8.6e5
+     * steps, measured 394 s of CPU) says so, naming tol; over 1 s (53, 1.9e-4 s: 0.5 s) it
+     * does not, nor where the keys are set on the command line. */
+    static const char *const t_end[] = {"t_end=30", "t_end=1", "t_end=30"};
+    for (int i = 0; i < 3; i++) {
+        lce_params p, q;
+        load(&p, "bend");
+        set(&p, "inertia=on");
+        set(&p, t_end[i]);
+        if (i == 2) { set(&p, "n_s=290"); set(&p, "dt=3.5e-5"); }
+        char buf[512];
+        lce_warnings w;
+        lce_warn_init(&w);
+        ck_assert_int_eq(lce_split_choose(&p, &q, &w, buf, sizeof buf), LCE_OK);
+        fprintf(stderr, "bend inertia = on %s: %s%s%s\n", t_end[i], buf, w.n ? "; warned: " : "", w.n ? w.msg[0] : "");
+        ck_assert_int_eq(w.n, i == 0);
+        if (i == 0) {
+            ck_assert_int_eq(q.n_s, 290);
+            ck_assert_double_eq_tol(q.dt, 3.5e-5, 1e-18);
+            ck_assert_ptr_nonnull(strstr(w.msg[0], "s of CPU"));
+            ck_assert_ptr_nonnull(strstr(w.msg[0], "1/tol"));
+        }
+    }
+}
+END_TEST
+
 START_TEST(the_vibration_bound_holds_the_light_onset)
 {
     /* The amplitude tol's choice rests on (split_tol.c: the chemical curvature's rate at
@@ -547,6 +575,7 @@ int main(void)
     tcase_add_test(tc, thick_beams_get_the_layers_of_their_optical_thickness);
     tcase_add_test(tc, a_coarse_n_s_set_on_the_command_line_is_said);
     tcase_add_test(tc, dynamics_that_miss_the_frequency_target_say_so);
+    tcase_add_test(tc, a_long_dynamic_choice_says_its_cost);
     tcase_add_test(tc, the_vibration_bound_holds_the_light_onset);
     tcase_add_test(tc, the_shortened_bend_with_inertia_keeps_tol);
     tcase_add_test(tc, fast_cis_kinetics_get_their_step);
