@@ -72,8 +72,7 @@ double lce_split_heat_xsub(const lce_params *p);
  * clamped-clamped 22.37 sqrt(EI/(rho A))/L^2); the period errors of trapezoid-family steps
  * ((w1 dt)^2/12, lengthening) and of n_s linear elements on a uniform mesh (0.1221/n_s^2,
  * shortening); the a-priori bound of the free vibration's amplitude [L] (-1: no memory for
- * its column); the tip error bound amp w1 t_end (period errors added) [L], dt_eff the
- * step whose (w1 dt)^2/12 is the run's mean; whether tol chooses (or, for keys set on the
+ * its column); whether tol chooses (or, for keys set on the
  * command line, judges) the step and the elements: inertia = on, tol > 0, clamped-free,
  * uniform mesh, adapt = on or set on the command line; and what tol/2 asks for, half to
  * the steps and half to the elements. */
@@ -81,7 +80,6 @@ double lce_split_omega1(const lce_params *p);
 double lce_split_period_steps(const lce_params *p, double dt);
 double lce_split_period_elements(int n_s);
 double lce_split_vib_amplitude(const lce_params *p);
-double lce_split_vib_error(const lce_params *p, double amp, double dt_eff, int n_s);
 int lce_split_vib_applies(const lce_params *p);
 void lce_split_vib_needs(const lce_params *p, double amp, double *dt, int *n_s);
 void lce_split_free(lce_split *s);

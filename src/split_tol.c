@@ -274,12 +274,6 @@ double lce_split_vib_amplitude(const lce_params *p)
     return edges * light + rel;
 }
 
-double lce_split_vib_error(const lce_params *p, double amp, double dt_eff, int n_s)
-{
-    const double pe = lce_split_period_steps(p, dt_eff) + (p->mesh_grade == 1.0 ? lce_split_period_elements(n_s) : 0.0);
-    return amp * lce_split_omega1(p) * p->t_end * pe;
-}
-
 int lce_split_vib_applies(const lce_params *p)
 {
     return p->inertia && p->tol > 0.0 && p->bc == LCE_BC_CLAMPED_FREE && p->mesh_grade == 1.0 &&
@@ -291,9 +285,8 @@ int lce_split_vib_applies(const lce_params *p)
  * significant digits, rounded down. */
 void lce_split_vib_needs(const lce_params *p, double amp, double *dt, int *n_s)
 {
-    const double w1 = lce_split_omega1(p);
-    const double share = 0.25 * p->tol / (fmax(amp, 1e-300) * w1 * p->t_end);
-    double d = sqrt(12.0 * share) / w1;
+    const double share = 0.25 * p->tol / (fmax(amp, 1e-300) * lce_split_omega1(p) * p->t_end);
+    double d = sqrt(share / lce_split_period_steps(p, 1.0));
     const double dec = pow(10.0, floor(log10(d)) - 1.0);
     d = floor(d / dec * (1.0 + 1e-12)) * dec;
     *dt = fmax(d, fmax(p->dt_min, 1e-8 * p->t_end));

@@ -80,13 +80,13 @@ static void period_warning(lce_split *s)
     const lce_params *p = s->p;
     const double w1 = lce_split_omega1(p);
     if (!(s->t > 0.0) || !(w1 > 0.0)) return;
-    const double pt = w1 * w1 * s->st.dt3_sum / (12.0 * s->t);
+    const double pt = lce_split_period_steps(p, sqrt(s->st.dt3_sum / s->t));   /* the steps' mean */
     const double ps = p->mesh_grade == 1.0 ? lce_split_period_elements(s->n_s) : 0.0;
     const double amp = lce_split_vib_applies(p) ? lce_split_vib_amplitude(p) : -1.0;
     const double e = amp >= 0.0 ? amp * w1 * s->t * (pt + ps) : 0.0;
     const int tol_miss = amp >= 0.0 && e > p->tol;
     if (pt + ps <= PERIOD_MAX && !tol_miss) return;
-    double dt_ok = sqrt(12.0 * 0.25 * PERIOD_MAX) / w1, pt_ok = 0.25 * PERIOD_MAX, ps_ok = pt_ok;
+    double dt_ok = sqrt(0.25 * PERIOD_MAX / lce_split_period_steps(p, 1.0)), pt_ok = 0.25 * PERIOD_MAX, ps_ok = pt_ok;
     int ns_ok = (int)ceil(sqrt(lce_split_period_elements(1) / (0.25 * PERIOD_MAX)));
     char tip[96] = "";
     if (amp >= 0.0) {
