@@ -188,7 +188,7 @@ static double dt_needed(const lce_params *p, double theta_ch, double tol)
     return fmax(dt, fmax(p->dt_min, 1e-8 * p->t_end));
 }
 
-/* The step from tol (quasi-static only: dynamic runs keep their dt); theta_ch < 0: not
+/* The step from tol (quasi-static only: dynamics take theirs in choose_vib); theta_ch < 0: not
  * computed yet (the n_s choice did not run). */
 static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, char *buf, size_t len,
                      size_t *o, double theta_ch)
