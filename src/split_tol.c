@@ -253,9 +253,23 @@ double lce_split_period_steps(const lce_params *p, double dt)
 
 double lce_split_period_elements(int n_s) { return SPACE_C / ((double)n_s * n_s); }
 
+/* The release's part of the amplitude [L], and (into *higher, may be NULL) what of it the
+ * modes above the first take: the Euler-Bernoulli modes' projections of each static shape
+ * on the tip, |modes 2..5| summed: 0.104 for the arc (s^2; 0.079 in the second mode, 0.017
+ * in the third), 0.016 under gravity, 0.029 under a tip force (the first: 0.89, 1.01, 0.97). */
+static double release(const lce_params *p, double *higher)
+{
+    const double L = p->L, EI = p->E * p->w * p->h * p->h * p->h / 12.0;
+    const double arc = 0.5 * fabs(p->tip_angle0);
+    const double grav = fabs(p->gravity) * (p->rho * p->w * p->h * L * L * L / 8.0 + p->tip_mass * L * L / 3.0) / EI;
+    const double tip = hypot(p->tip_force_x, p->tip_force_y) * L * L / (3.0 * EI);
+    if (higher) *higher = 0.104 * arc + 0.016 * grav + 0.029 * tip;
+    return arc + grav + tip;
+}
+
 double lce_split_vib_amplitude(const lce_params *p)
 {
-    const double w1 = lce_split_omega1(p), L = p->L, EI = p->E * p->w * p->h * p->h * p->h / 12.0;
+    const double w1 = lce_split_omega1(p), L = p->L;
     const double lever = 0.5 * ((1.0 - p->lit_from) * (1.0 - p->lit_from) - (1.0 - p->lit_to) * (1.0 - p->lit_to));
     double light = 0.0;
     if (p->J > 0.0) {
@@ -268,10 +282,7 @@ double lce_split_vib_amplitude(const lce_params *p)
     }
     double edges = 1.0;
     if (p->pulse_on > 0.0 && p->pulse_off > 0.0) edges = 2.0 * ceil(p->t_end / (p->pulse_on + p->pulse_off));
-    double rel = 0.5 * fabs(p->tip_angle0);
-    rel += fabs(p->gravity) * (p->rho * p->w * p->h * L * L * L / 8.0 + p->tip_mass * L * L / 3.0) / EI;
-    rel += hypot(p->tip_force_x, p->tip_force_y) * L * L / (3.0 * EI);
-    return edges * light + rel;
+    return edges * light + release(p, NULL);
 }
 
 int lce_split_vib_applies(const lce_params *p)
@@ -328,6 +339,16 @@ static int choose_vib(const lce_params *in, lce_params *out, lce_warnings *w, ch
         out->dt = dtn;
         lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (its share)", in->dt, dtn);
     }
+    /* the release's higher modes, whose phase the choice does not count (the onset puts
+     * 1.4 % in them, which the spare half of tol holds: docs/accuracy.md), at their whole
+     * swing: bend J = 0, tip_angle0 = -0.05 over 1 s at this choice is 1.3e-3 L from the run
+     * refined 2x, mostly the third mode (327 Hz), against the 5e-3 said */
+    double ah;
+    release(out, &ah);
+    if (w && 2.0 * ah > 0.5 * in->tol)
+        lce_warn_add(w, "inertia = on: the release (tip_angle0, gravity, tip load) puts ~%.1e L into the "
+                        "higher bending modes (from %.4g Hz), whose phase tol's choice does not count: expect "
+                        "up to ~%.0e L more on the tip (tol = %g)", ah, 6.267 * f1, 2.0 * ah, in->tol);
     /* the cost: element-steps */
     const double es = out->t_end / out->dt * out->n_s;
     if (es > LONG_RUN && w && (out->n_s != in->n_s || out->dt != in->dt))

@@ -495,6 +495,42 @@ START_TEST(a_long_dynamic_choice_says_its_cost)
 }
 END_TEST
 
+START_TEST(a_release_says_its_higher_modes)
+{
+    /* bend in the dark released from tip_angle0 = -0.05 (an arc, 0.025 L): 10 % of it
+     * goes to the modes above the first (the third, 327 Hz, 1.7 %), whose phase tol's
+     * choice does not count; it says so, "up to ~5e-03 L more".  Over 0.3 s at that choice
+     * (the steps' and elements' share for the first mode) against the run refined 2x in
+     * both: measured above tol, below what is said. */
+    const char *const run[] = {"inertia=on", "t_end=0.3", "dt_out=1e-3", "J=0", "tip_angle0=-0.05", NULL};
+    lce_split *s = NULL;
+    run_hist("bend", run, &HA, &s);
+    const lce_params *q = lce_split_params(s);
+    const lce_warnings *w = lce_split_warnings(s);
+    double said = -1.0;
+    for (int i = 0; i < w->n; i++)
+        if (strstr(w->msg[i], "higher bending modes")) {
+            const char *u = strstr(w->msg[i], "expect up to ~");
+            ck_assert_ptr_nonnull(u);
+            said = atof(u + strlen("expect up to ~"));
+            fprintf(stderr, "%s\n", w->msg[i]);
+        }
+    char ns[32], dt[48];
+    snprintf(ns, sizeof ns, "n_s=%d", 2 * q->n_s);
+    snprintf(dt, sizeof dt, "dt=%.17g", 0.5 * q->dt);
+    const double L = q->L, tol = q->tol;
+    lce_split_free(s);
+    const char *const ref[] = {"inertia=on", "t_end=0.3", "dt_out=1e-3", "J=0", "tip_angle0=-0.05", ns, "quad_s=1", dt, NULL};
+    run_hist("bend", ref, &HB, NULL);
+    const double meas = tip_diff(&HA, &HB, L, NULL);
+    fprintf(stderr, "bend released, 0.3 s: %.3e L from the run refined 2x (tol %g, said up to %.0e more)\n", meas, tol,
+            said);
+    ck_assert_double_gt(said, 0.0);
+    ck_assert_double_gt(meas, tol);
+    ck_assert_double_le(meas, said);
+}
+END_TEST
+
 START_TEST(the_vibration_bound_holds_the_light_onset)
 {
     /* The amplitude tol's choice rests on (split_tol.c: the chemical curvature's rate at
@@ -576,6 +612,7 @@ int main(void)
     tcase_add_test(tc, a_coarse_n_s_set_on_the_command_line_is_said);
     tcase_add_test(tc, dynamics_that_miss_the_frequency_target_say_so);
     tcase_add_test(tc, a_long_dynamic_choice_says_its_cost);
+    tcase_add_test(tc, a_release_says_its_higher_modes);
     tcase_add_test(tc, the_vibration_bound_holds_the_light_onset);
     tcase_add_test(tc, the_shortened_bend_with_inertia_keeps_tol);
     tcase_add_test(tc, fast_cis_kinetics_get_their_step);
