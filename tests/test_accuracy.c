@@ -611,10 +611,10 @@ int main(void)
     tcase_add_test(tc, thick_beams_get_the_layers_of_their_optical_thickness);
     tcase_add_test(tc, a_coarse_n_s_set_on_the_command_line_is_said);
     tcase_add_test(tc, dynamics_that_miss_the_frequency_target_say_so);
-    tcase_add_test(tc, a_long_dynamic_choice_says_its_cost);
-    tcase_add_test(tc, a_release_says_its_higher_modes);
     tcase_add_test(tc, the_vibration_bound_holds_the_light_onset);
     tcase_add_test(tc, the_shortened_bend_with_inertia_keeps_tol);
+    tcase_add_test(tc, a_release_says_its_higher_modes);
+    tcase_add_test(tc, a_long_dynamic_choice_says_its_cost);
     tcase_add_test(tc, fast_cis_kinetics_get_their_step);
     tcase_add_test(tc, the_scene_defaults_keep_their_step);
     tcase_add_test(tc, the_heat_stage_keeps_tol_at_photostress_j1000);
