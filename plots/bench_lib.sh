@@ -143,20 +143,27 @@ verdict() {
     print bad ? "FAIL" : "ok" }'
 }
 
-# refdir SCENE VARIANT...: the cached full-model reference pair of a variant: computes
-# REF and REF_HALF once (keyed by the physical parameters in force -- the key lines of `lcebeam params`
-# down to n_s, and mesh_grade -- and the reference settings: every other discretization
-# key is explicit, so neither the program's own choices nor a scene file's discretization
-# lines enter),
-# prints the directory holding ref/ and half/.  BENCH_REF_FRESH=1 recomputes (after a
-# change of the physics in src/).
+# refkey SCENE VARIANT...: the cache key of a variant's reference pair: the physical
+# parameters the reference runs with (the key lines of `lcebeam params` down to n_s, and
+# mesh_grade, with the variant and the reference settings applied: a key the reference
+# sets itself, such as decay, does not enter from the scene file) and the reference
+# settings (every other discretization key is explicit, so neither the program's own
+# choices nor a scene file's discretization lines enter).
+refkey() {
+  _sc=$1; shift
+  _r=$(ref_settings $_sc REF "$@"); _hf=$(ref_settings $_sc REF_HALF "$@")
+  # shellcheck disable=SC2046,SC2086
+  _phys=$($BIN params data/$_sc.scene $(sets "$@" $_r) 2>/dev/null | awk '$2 != "=" {next} $1 == "n_s" {d = 1} !d || $1 == "mesh_grade"')
+  printf '%s|%s|%s' "$_phys" "$_r" "$_hf" | cksum | awk '{print $1}'
+}
+
+# refdir SCENE VARIANT...: the cached full-model reference pair of a variant (key:
+# refkey): computes REF and REF_HALF once, prints the directory holding ref/ and half/.
+# BENCH_REF_FRESH=1 recomputes (after a change of the physics in src/).
 refdir() {
   _sc=$1; shift
   _r=$(ref_settings $_sc REF "$@"); _hf=$(ref_settings $_sc REF_HALF "$@")
-  # shellcheck disable=SC2046
-  _phys=$($BIN params data/$_sc.scene $(sets "$@") 2>/dev/null | awk '$2 != "=" {next} $1 == "n_s" {d = 1} !d || $1 == "mesh_grade"')
-  _key=$(printf '%s|%s|%s' "$_phys" "$_r" "$_hf" | cksum | awk '{print $1}')
-  _c=out/bench_ref/${_sc}_$_key
+  _c=out/bench_ref/${_sc}_$(refkey $_sc "$@")
   [ "${BENCH_REF_FRESH:-0}" = 1 ] && [ ! -f $_c/.fresh.$$ ] && rm -rf $_c && mkdir -p $_c && : > $_c/.fresh.$$
   mkdir -p $_c
   # shellcheck disable=SC2086

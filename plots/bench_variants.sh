@@ -7,10 +7,12 @@
 # does for that variant today; n_s, n_z, steps and the shortcuts taken are columns).  Its
 # reference is the same variant in the full model (plots/bench_lib.sh: heat_model = cn,
 # rod_solver = newton, decay = on, refined in every parameter; the reference's own error
-# |REF - REF_HALF|/3), computed once and cached in out/bench_ref/ by the scene file, the
-# variant, the reference settings and the source tree.  The same variant is also run
-# with decay = on (the one shortcut the program warns about and does not take itself),
-# so the table shows what remains of the error without it.
+# |REF - REF_HALF|/3), computed once and cached in out/bench_ref/ (plots/bench_lib.sh
+# refkey: the physical parameters the reference runs with and the reference settings).
+# The same variant is also run with the other decay setting, and decay = off's own
+# error is the decay = off run against the decay = on run (same discretization): the
+# error of the shortcut where the scene takes it (oscill), and of the paper's neglect
+# the scene does not take (bend, photostress: they ship decay = on).
 # `oscill|J=1e4` is the oscill scene itself (its default J), listed with its three variants.
 # Targets (issue 11): bend max tip error over the 30 s <= 1e-4 L; photostress history
 # <= 1e-3 of saturation; oscill frequency <= 1e-3, amplitude <= 1 %.
@@ -56,8 +58,8 @@ EOF2
 }
 
 TSV=data/bench_variants.tsv
-echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(git describe --always --dirty 2>/dev/null || echo unknown); errors against each variant's full-model reference (e1 e2 e3 as in data/bench.tsv); as_is = the variant as the program runs it, decay_on = the same with decay = on" > $TSV
-echo "# scene	variant	shortcuts	n_s	n_z	steps	wall_s	e1	e2	e3	verdict	don_e1	don_e2	don_e3	don_verdict	ref_e1	ref_e2	ref_e3	warnings" >> $TSV
+echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(git describe --always --dirty 2>/dev/null || echo unknown); errors against each variant's full-model reference (e1 e2 e3 as in data/bench.tsv), the variant as the program runs it; dof = decay = off's own error (the variant with decay = off against it with decay = on)" > $TSV
+echo "# scene	variant	shortcuts	n_s	n_z	steps	wall_s	e1	e2	e3	verdict	decay	dof_e1	dof_e2	dof_e3	dof_verdict	ref_e1	ref_e2	ref_e3	warnings" >> $TSV
 i=0
 variants | while IFS='|' read scene var; do
   case " $ONLY " in "  ") ;; *" $scene "*) ;; *) continue ;; esac
@@ -75,12 +77,17 @@ variants | while IFS='|' read scene var; do
     set -- nan nan failed; e="nan nan nan"
   fi
   wall=$1; steps=$3
-  if run_once $scene $dd $var decay=on > /dev/null; then ed=$(errors $k $dd $c/ref); else ed="nan nan nan"; fi
+  # decay = off's own error: the decay = off run against the decay = on run
+  dec=$(param $scene decay $var)
+  if [ "$dec" = on ]; then flip=off; else flip=on; fi
+  if run_once $scene $dd $var decay=$flip > /dev/null && [ -f $d/summary.tsv ]; then
+    if [ $flip = off ]; then ed=$(errors $k $dd $d); else ed=$(errors $k $d $dd); fi
+  else ed="nan nan nan"; fi
   ns=$(awk -F'\t' '$1=="n_s"{print $2}' $d/summary.tsv 2>/dev/null || true)
   nz=$(awk -F'\t' '$1=="n_z"{print $2}' $d/summary.tsv 2>/dev/null || true)
   nw=$(awk -F'\t' '$1=="warnings" && $2 != "" && $2 != "none" {print $2}' $d/summary.tsv 2>/dev/null | sed 's/\t/ /g' || true)
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $scene "$var" "$(shortcuts $d 2>/dev/null || echo -)" "$ns" "$nz" "$steps" "$wall" \
-    "$(echo $e | tr ' ' '\t')" "$(verdict $k "$e")" "$(echo $ed | tr ' ' '\t')" "$(verdict $k "$ed")" \
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $scene "$var" "$(shortcuts $d 2>/dev/null || echo -)" "$ns" "$nz" "$steps" "$wall" \
+    "$(echo $e | tr ' ' '\t')" "$(verdict $k "$e")" "$dec" "$(echo $ed | tr ' ' '\t')" "$(verdict $k "$ed")" \
     "$(referr $k $c | tr ' ' '\t')	${nw:--}" >> $TSV
 done
 took=$(( $(date +%s) - start ))
@@ -88,11 +95,11 @@ load1=$(cut -d' ' -f1-3 /proc/loadavg)
 {
   echo "$(sed -n '1s/^# //p' $TSV); load average $load0 (start), $load1 (end); $took s."
   echo
-  echo "| scene | variant | shortcuts taken | n_s | n_z | steps | error 1 | error 2 | error 3 | target | with decay = on: e1 | e2 | e3 | | reference's own error | warnings |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  awk -F'\t' '!/^#/ { v = ($11 == "FAIL") ? "**FAIL**" : $11; w = ($15 == "FAIL") ? "**FAIL**" : $15
-    r = $16 " " $17 " " $18; gsub(/ -/, "", r)
-    wn = ($19 == "-") ? "-" : substr($19, 1, 60) "..."
-    printf "| %s | `%s` | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,$4,$5,$6,$8,$9,$10,v,$12,$13,$14,w,r,wn}' $TSV
+  echo "| scene | variant | shortcuts taken | n_s | n_z | steps | error 1 | error 2 | error 3 | target | decay | decay = off's own error: e1 | e2 | e3 | | reference's own error | warnings |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  awk -F'\t' '!/^#/ { v = ($11 == "FAIL") ? "**FAIL**" : $11; w = ($16 == "FAIL") ? "**FAIL**" : $16
+    r = $17 " " $18 " " $19; gsub(/ -/, "", r)
+    wn = ($20 == "-" || $20 == "") ? "-" : substr($20, 1, 60) "..."
+    printf "| %s | `%s` | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,$4,$5,$6,$8,$9,$10,v,$12,$13,$14,$15,w,r,wn}' $TSV
 } > data/bench_variants.md
 cat data/bench_variants.md

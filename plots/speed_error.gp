@@ -11,10 +11,8 @@ set logscale xy; set format x "10^{%L}"; set format y "10^{%L}"
 set xlabel "solve time wall\\_s [s] (median)"; set ylabel "error against the full model"
 set key top right font ",9"
 set arrow from graph 0, first 1e-4 to graph 1, first 1e-4 nohead dt 3 lc rgb "gray"
-plot "< awk -F'\\t' '$1==\"photostress\" && $2 ~ /^r/' data/bench.tsv" u 5:11 w lp lw 2 pt 7 t "photostress: history / sat. (decay off)", \
-     "< awk -F'\\t' '$1==\"photostress\" && $2 ~ /^f/' data/bench.tsv" u 5:11 w lp lw 2 pt 6 dt 2 t "photostress, decay = on", \
-     "< awk -F'\\t' '$1==\"bend\" && $2 ~ /^r/' data/bench.tsv" u 5:10 w lp lw 2 pt 5 t "bend: max_t |tip| / L (quad\\_s = 2, decay off)", \
+plot "< awk -F'\\t' '$1==\"photostress\" && $2 ~ /^r/' data/bench.tsv" u 5:11 w lp lw 2 pt 7 t "photostress: history / sat.", \
+     "< awk -F'\\t' '$1==\"bend\" && $2 ~ /^r/' data/bench.tsv" u 5:10 w lp lw 2 pt 5 t "bend: max_t |tip| / L (quad\\_s = 2)", \
      "< awk -F'\\t' '$1==\"bend\" && $2 ~ /^q/' data/bench.tsv" u 5:10 w lp lw 2 pt 4 dt 2 t "bend, quad\\_s = 1 (2nd order)", \
-     "< awk -F'\\t' '$1==\"bend\" && $2 ~ /^f/' data/bench.tsv" u 5:10 w lp lw 2 pt 13 t "bend, decay = on", \
      "< printf '0.2\\t4e-5\\n'" u 1:2 w p pt 3 ps 2 lw 2 t "bend: SciPy Radau 50x8 (0.2 s, 4e-5)", \
      "< awk -F'\\t' '$1==\"oscill\" && $2 ~ /^r/' data/bench.tsv" u 5:9 w lp lw 2 pt 9 t "oscill: frequency (rel.)"
