@@ -125,13 +125,14 @@ for scene in $SCENES; do
   # the reference rows
   for w in REF REF_HALF; do
     case $w in REF) d=$c/ref ;; *) d=$c/half ;; esac
+    # shellcheck disable=SC2046
     set -- $(cat $d.time)
     printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t-\t%s\t-\t%s\n' $scene $w "$(ref_settings $scene $w)" "$(shortcuts $d)" \
       $1 $2 $3 "$(errors $k $d $c/ref | tr ' ' '\t')" "$(echo $refe | tr ' ' '\t')" >> data/bench.tsv
   done
   ladder $scene | while IFS='|' read tag settings; do
     d=$OUT/${scene}_$tag
-    # shellcheck disable=SC2086
+    # shellcheck disable=SC2046,SC2086
     set -- $(run_rung $scene $d $REPS $settings)
     ins=-
     if [ $CG = 1 ] && { [ $scene = bend ] || [ $tag = $def ]; }; then

@@ -1,4 +1,5 @@
 # bench_lib.sh -- shared by plots/bench.sh and plots/bench_variants.sh (sourced, POSIX sh).
+# shellcheck shell=sh
 #
 # The full model (the benchmark reference): every shortcut off -- heat_model = cn (no
 # two-scale heat), rod_solver = newton (no closed-form rod), decay = on (the cis
