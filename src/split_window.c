@@ -88,7 +88,7 @@ static void period_warning(lce_split *s)
     if (pt + ps <= PERIOD_MAX && !tol_miss) return;
     double dt_ok = sqrt(0.25 * PERIOD_MAX / lce_split_period_steps(p, 1.0)), pt_ok = 0.25 * PERIOD_MAX, ps_ok = pt_ok;
     int ns_ok = (int)ceil(sqrt(lce_split_period_elements(1) / (0.25 * PERIOD_MAX)));
-    char tip[96] = "";
+    char tip[160] = "";
     if (amp >= 0.0) {
         lce_split_vib_needs(p, amp, &dt_ok, &ns_ok);
         pt_ok = lce_split_period_steps(p, dt_ok);
