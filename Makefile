@@ -15,7 +15,12 @@ CHECK_LIBS = $(shell pkg-config --libs check 2>/dev/null)
 WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
            -Wpointer-arith -Wcast-qual -Wundef
 OPT     ?= -O2
-CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) -Iinclude $(PKG_CFLAGS) $(SAN)
+# One folder per module under src/ (docs/architecture.md); each module's headers beside its
+# code, include/ the public API.
+MODDIRS := $(sort $(patsubst %/,%,$(dir $(wildcard src/*/*.c src/*/*.h))))
+INC     := -Iinclude $(addprefix -I,$(MODDIRS))
+HDRS    := $(wildcard include/*.h src/*/*.h)
+CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) $(INC) $(PKG_CFLAGS) $(SAN)
 LDLIBS_ALL = $(PKG_LIBS) -lm $(SAN)
 
 BUILD   := build
@@ -25,9 +30,9 @@ ifneq ($(filter asan,$(MAKECMDGOALS)),)
   BUILD := build-asan
 endif
 
-# main*.c are the program (they print and exit); the rest is the library
-MAINSRC  := src/main.c src/main_sweep.c src/main_continue.c src/main_stability.c
-SRC      := $(filter-out $(MAINSRC),$(wildcard src/*.c))
+# src/cli/ is the program (it prints and exits); the rest is the library
+MAINSRC  := $(wildcard src/cli/*.c)
+SRC      := $(filter-out $(MAINSRC),$(wildcard src/*/*.c))
 SCENES   := $(sort $(wildcard data/*.scene))
 GEN      := $(BUILD)/gen/scenes.c $(BUILD)/gen/version.c
 OBJ      := $(SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN:$(BUILD)/gen/%.c=$(BUILD)/obj/gen_%.o)
@@ -64,7 +69,7 @@ deps-bench:
 deps-sweep:
 	@./.ci/deps.sh parallel slurm-wlm munge
 
-$(BUILD)/obj/%.o: src/%.c $(wildcard include/*.h src/*.h) | deps
+$(BUILD)/obj/%.o: src/%.c $(HDRS) | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -89,7 +94,7 @@ $(BUILD)/gen/version.c: VERSION FORCE
 	  '$(VERSION)' '$(DESCRIBE)' > $@.tmp
 	@if cmp -s $@.tmp $@; then rm $@.tmp; else mv $@.tmp $@; fi
 
-$(BUILD)/obj/gen_%.o: $(BUILD)/gen/%.c $(wildcard include/*.h) | deps
+$(BUILD)/obj/gen_%.o: $(BUILD)/gen/%.c $(HDRS) | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -97,13 +102,13 @@ $(LIB): $(OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
-$(BIN): $(MAINSRC) src/main_cli.h $(LIB) $(wildcard include/*.h) | deps
+$(BIN): $(MAINSRC) $(LIB) $(HDRS) | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) $(MAINSRC) $(LIB) $(LDLIBS_ALL) -o $@
 
-$(BUILD)/tests/%: tests/%.c $(TESTUTIL) $(wildcard tests/*.h src/*.h) $(LIB) | deps
+$(BUILD)/tests/%: tests/%.c $(TESTUTIL) $(wildcard tests/*.h) $(HDRS) $(LIB) | deps
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_ALL) -Isrc -Itests $< $(TESTUTIL) $(LIB) $(CHECK_LIBS) $(LDLIBS_ALL) -o $@
+	$(CC) $(CFLAGS_ALL) -Itests $< $(TESTUTIL) $(LIB) $(CHECK_LIBS) $(LDLIBS_ALL) -o $@
 
 # out/CASE for the scene as it is, out/CASE-HASH with ARGS='--set ...' (the program
 # prints it); a re-run replaces the earlier one once it completes.  OUT=DIR: there.
@@ -175,14 +180,14 @@ dist:
 	@echo lcebeam-$(VERSION).tar.gz
 
 FUZZ_SECONDS ?= 60
-FUZZ_CC := clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Iinclude -fsanitize=fuzzer,address,undefined
+FUZZ_CC := clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 $(INC) -fsanitize=fuzzer,address,undefined
 # Two targets, FUZZ_SECONDS each: the scene parser and the sweep spec parser.  New inputs
 # go to the first (scratch) directory; tests/corpus* (minimised, committed) and data/
 # only seed it.
 fuzz: | deps
 	@mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/corpus_sweep
-	$(FUZZ_CC) tests/fuzz_params.c src/params.c src/lce_warn.c src/lce_alloc.c -lm -o $(BUILD)/fuzz/fuzz_params
-	$(FUZZ_CC) tests/fuzz_sweep.c src/sweep_spec.c src/params.c src/mesh.c src/lce_warn.c src/lce_alloc.c -lm \
+	$(FUZZ_CC) tests/fuzz_params.c src/io/params.c src/base/lce_warn.c src/base/lce_alloc.c -lm -o $(BUILD)/fuzz/fuzz_params
+	$(FUZZ_CC) tests/fuzz_sweep.c src/sweep/sweep_spec.c src/io/params.c src/stages/mesh.c src/base/lce_warn.c src/base/lce_alloc.c -lm \
 	  -o $(BUILD)/fuzz/fuzz_sweep
 	$(BUILD)/fuzz/fuzz_params -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus tests/corpus data
 	$(BUILD)/fuzz/fuzz_sweep -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus_sweep tests/corpus_sweep

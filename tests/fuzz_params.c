@@ -1,4 +1,4 @@
-/* fuzz_params.c -- libFuzzer target for the scene parser (src/params.c only).
+/* fuzz_params.c -- libFuzzer target for the scene parser (src/io/params.c only).
  *
  *   make fuzz FUZZ_SECONDS=600     (clang -fsanitize=fuzzer,address,undefined)
  *

@@ -1,5 +1,5 @@
-/* fuzz_sweep.c -- libFuzzer target for the sweep specification parser (src/sweep_spec.c
- * over src/params.c and src/mesh.c; no file is opened).
+/* fuzz_sweep.c -- libFuzzer target for the sweep specification parser (src/sweep/sweep_spec.c
+ * over src/io/params.c and src/stages/mesh.c; no file is opened).
  *
  *   make fuzz FUZZ_SECONDS=600     (builds and runs this and fuzz_params)
  *

@@ -10,7 +10,7 @@
 #
 # The list: one mutant a line, four fields separated by " @@ ":
 #   name @@ file @@ exact original text @@ replacement
-# `file` may be a glob (src/rod*.c): the original text must occur exactly once in all
+# `file` may be a glob (src/rod/rod*.c): the original text must occur exactly once in all
 # the files it matches together (code that moves between files stays found).  In the
 # texts, \n stands for a newline and \\ for a backslash.  '#' starts a comment line.
 #

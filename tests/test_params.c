@@ -1,4 +1,4 @@
-/* test_params.c -- the scene parser (src/params.c): shipped scenes, the `params` round
+/* test_params.c -- the scene parser (src/io/params.c): shipped scenes, the `params` round
  * trip, --set, and a table of bad inputs (issues 2 and 7), each refused with LCE_EPARSE and
  * one line "FILE:LINE: key 'x': reason".  Run from the repository root (make test).
  */

@@ -1,4 +1,4 @@
-/* rod_impl.h -- private to the rod (src/rod*.c; tests may include it): the state behind
+/* rod_impl.h -- private to the rod (src/rod/rod*.c; tests may include it): the state behind
  * lce_rod.priv, the element chord, small inline helpers and the functions the rod's files
  * share.  Not a contract for other modules: they use rod.h.
  *

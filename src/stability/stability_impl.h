@@ -1,4 +1,4 @@
-/* stability_impl.h -- private state of the stability analysis (src/stability*.c; tests
+/* stability_impl.h -- private state of the stability analysis (src/stability/stability*.c; tests
  * may include it).
  *   stability.c        life cycle, applicability, sections, eigenvalues and modes
  *   stability_steady.c the steady lit equilibrium
