@@ -10,6 +10,8 @@
  *     h = log(5e-6, 2e-5, 3)         # 3 values a (b/a)^(i/2), the ends exact; a, b > 0
  *     effects = both, chemical       # word-valued keys may be axes too
  *     damping = 0.5                  # a single value: fixed for every point
+ *     keep = history                 # the sweep's own key: files a complete point keeps
+ *                                    # (LCE_KEEP_*; default: its summary only)
  * '#' starts a comment; CRLF and a UTF-8 BOM are accepted.  One line per key (a key
  * twice is refused), keys are those of the scene table.  The grid is the product of the
  * axes in spec order, the first axis slowest: point i has, for the last axis, value
@@ -63,7 +65,18 @@ typedef struct {
     int n_lines;
     lce_sweep_line line[LCE_PARAMS_MAXKEYS];
     double n_points;       /* product of the axes (a double: no overflow) */
+    int keep;              /* LCE_KEEP_* of the `keep` line (0: the summary only) */
+    int keep_line;
 } lce_sweep_spec;
+
+/* What a complete point keeps beside summary.tsv, point.tsv, command and run.log: the
+ * spec's `keep = history, shapes, checkpoint` (or `all`; default `summary`, none of
+ * them).  Not kept files are deleted when the point completes; an unfinished point
+ * keeps everything (its checkpoint.partial.bin and partial tables continue it). */
+#define LCE_KEEP_HISTORY 1     /* history.tsv */
+#define LCE_KEEP_SHAPES 2      /* shapes.tsv, profiles.tsv */
+#define LCE_KEEP_CHECKPOINT 4  /* checkpoint.bin */
+#define LCE_KEEP_ALL 7
 
 /* Parse a spec held in memory, as if it were the file `name`.  *out is allocated
  * (lce_sweep_spec_free); NULL on failure with the message in err.  LCE_OK, LCE_EPARSE
@@ -140,8 +153,13 @@ int lce_sweep_point_argv(const lce_sweep *w, long i, char *store, size_t len, ch
  * /dev/null, stderr to run.log), then point.tsv and a line of progress.log.  When *stop
  * becomes non-zero (a signal handler sets it), the child gets one SIGTERM (under Slurm,
  * which signals it too, after 2 s if it is still running) and the point is recorded as
- * interrupted.
- * point.tsv records the child's wall and CPU time (user + system).  Returns 0
+ * interrupted.  A point that stopped unfinished before (point.tsv says interrupted, or
+ * there is none: killed) and left checkpoint.partial.bin continues from it, `lcebeam run
+ * --continue DIR/points/ID`, which gives the uninterrupted run's history bit for bit
+ * (docs/checkpoint.md); a checkpoint the run refuses (exit 2) starts it again from t = 0.
+ * A complete point's files beyond what the spec's `keep` asks are deleted (LCE_KEEP_*).
+ * point.tsv records the child's wall and CPU time (user + system), and `continued` 1 or
+ * 0.  Returns 0
  * complete, 1 failed, 2 interrupted, or a negative LCE code when the child could not be
  * started or the record not written. */
 int lce_sweep_run_point(const lce_sweep *w, long i, volatile sig_atomic_t *stop);
@@ -154,9 +172,30 @@ long lce_sweep_pending(const lce_sweep *w, long *idx, long max);
  * counts[5]: complete, failed, interrupted, partial, pending.  LCE_OK or LCE_EIO. */
 int lce_sweep_collect(const lce_sweep *w, long counts[5], char *err, size_t errlen);
 
-/* Whole lines of progress.log after *offset (advanced past them): points finished since;
- * those not complete are added to *failed (may be NULL). */
-long lce_sweep_progress(const lce_sweep *w, long long *offset, long *failed);
+/* What a launch has done so far, from the lines of progress.log written since it began.
+ * Each point of the launch counts once, by its latest line (a point run twice -- a task
+ * Slurm requeued -- moves between the counts instead of adding one), and lines of points
+ * outside the launch are not counted: done <= total always. */
+typedef struct {
+    long total;              /* points of this launch */
+    long done;               /* complete + failed + interrupted */
+    long complete, failed, interrupted;
+    long long offset;        /* bytes of progress.log read */
+    unsigned char *state;    /* per point of the sweep (internal) */
+} lce_sweep_tally;
+
+/* Called as points finish: note NULL with the counts; or a line to show (a point that
+ * failed, with its run's last message; the state of a Slurm job). */
+typedef void (*lce_sweep_progress_fn)(void *ctx, const lce_sweep_tally *t, const char *note, double elapsed_s);
+
+/* A tally of the points idx[0..n) from the current end of progress.log.  LCE_OK or
+ * LCE_ENOMEM. */
+int lce_sweep_tally_init(lce_sweep_tally *t, const lce_sweep *w, const long *idx, long n);
+/* Read the lines written since (whole lines only); fn (may be NULL) gets a note for each
+ * newly failed point, then the counts if they changed.  The number of lines that changed
+ * the counts. */
+long lce_sweep_tally_read(lce_sweep_tally *t, const lce_sweep *w, lce_sweep_progress_fn fn, void *ctx, double el);
+void lce_sweep_tally_free(lce_sweep_tally *t);
 
 /* Lock DIR/sweep.lock (fcntl, released when fd is closed or the process ends): LCE_OK
  * with *fd open, or LCE_EPARSE with the holder's pid in *holder (0 if unknown), or
@@ -164,9 +203,6 @@ long lce_sweep_progress(const lce_sweep *w, long long *offset, long *failed);
 int lce_sweep_lock(const lce_sweep *w, int *fd, long *holder);
 
 /* ---- engines (sweep_engine.c) --------------------------------------------------- */
-
-/* Called after points finish: done (this launch), total (this launch), failed. */
-typedef void (*lce_sweep_progress_fn)(void *ctx, long done, long total, long failed, double elapsed_s);
 
 /* Run points idx[0..n) one after the other in this process's children.  LCE_OK, or
  * LCE_EINTR when *stop ended it (the running point gets SIGTERM, is recorded
@@ -218,28 +254,64 @@ int lce_sweep_run_queue(const lce_sweep *w, const char *queue, long claim, volat
 int lce_sweep_longest_first(const lce_sweep *w, long *idx, long n);
 
 typedef struct {
-    long batch;            /* points per array task; 0: from est_point_s and task_s */
+    long batch;            /* points per array task (--batch); 0: from est_point_s and task_s */
     double est_point_s;    /* estimated seconds of one point */
     double task_s;         /* wanted seconds per task (default 60) */
-    int throttle;          /* most tasks at once (%K); 0: all */
+    int throttle;          /* most tasks at once (%K, --jobs); 0: all */
     int submit;            /* run sbatch */
-    int wait;              /* sbatch --wait, reporting progress meanwhile */
+    int wait;              /* follow the job to its end, reporting progress meanwhile */
+    const char *squeue, *scancel;   /* their paths (for wait) */
+    const char *const *extra;       /* sbatch options (--slurm-opt), one #SBATCH line each */
+    int n_extra;
 } lce_sweep_slurm_opts;
 
-/* Slurm: DIR/slurm/list-K.txt (the points idx[0..n)), DIR/sweep.sbatch (a job array of
- * ceil(n / batch) tasks, each `lcebeam sweep-task DIR --list ... --batch B --index
- * $SLURM_ARRAY_TASK_ID`), then, if submit, `sbatch --parsable [--wait]` (sbatch is its
- * path); the job id into jobid.  *batch_used and *tasks report the layout.  LCE_OK,
- * LCE_EINTR, or LCE_EIO with err set. */
+/* The job array's layout over idx[0..n) (n >= 1): the number of tasks m into *tasks, and
+ * idx rearranged so that task k runs entries [k n / m, (k + 1) n / m) -- counts equal
+ * within one.  m = ceil(n / batch); with the batch chosen here (o->batch 0: about task_s
+ * of points by est_point_s) and a throttle K, m is rounded up to a multiple of K, so that
+ * the last wave fills every slot; at most 1000 tasks (Slurm's default MaxArraySize) and
+ * at most n.  The points are dealt longest first (lce_sweep_longest_first) to the tasks in
+ * snake order, so that the tasks' estimated costs differ by at most the largest point's.
+ * LCE_OK or LCE_ENOMEM. */
+int lce_sweep_slurm_layout(const lce_sweep *w, long *idx, long n, const lce_sweep_slurm_opts *o, long *tasks);
+
+/* Slurm: DIR/slurm/list-V.txt (the points idx[0..n) in the layout's order), DIR/sweep.sbatch
+ * (a job array of m tasks, each `lcebeam sweep-task DIR --list L --tasks M --index
+ * $SLURM_ARRAY_TASK_ID`, o->extra as #SBATCH lines), then, if submit, `sbatch --parsable`
+ * (sbatch is its path): the job id into jobid and a line "JOB\tLIST" appended to
+ * DIR/slurm/jobids at once, and progress gets the note "submitted job N (M tasks of B
+ * points)" before anything runs.  With wait, lce_sweep_follow follows it (cancelling it on
+ * *stop).  *tasks, *lo, *hi: the layout (tasks, fewest and most points a task).  LCE_OK,
+ * LCE_EINTR, LCE_ENOMEM, or LCE_EIO with err set. */
 int lce_sweep_run_slurm(const lce_sweep *w, const char *sbatch, const long *idx, long n,
                         const lce_sweep_slurm_opts *o, volatile sig_atomic_t *stop,
-                        lce_sweep_progress_fn progress, void *ctx, long *batch_used, long *tasks,
+                        lce_sweep_progress_fn progress, void *ctx, long *tasks, long *lo, long *hi,
                         char *jobid, size_t jidlen, char *err, size_t errlen);
 
-/* An array task: entries [index*batch, (index+1)*batch) of the list file, each run by
- * lce_sweep_run_point unless already complete.  0 all complete, 1 some failed, 2
- * interrupted, or a negative LCE code (bad list). */
-int lce_sweep_run_task(const lce_sweep *w, const char *list, long batch, long index,
+/* Follow Slurm job `job` of this folder until it has left the queue: the points' lines
+ * of progress.log into t (progress gets the counts and each failure as it happens), and
+ * a note whenever the job's state changes ("job N: 2 running, 1 pending (Resources)",
+ * from `squeue -r -j N`, asked every 2 s).  On *stop: with cancel, `scancel N` and the
+ * notes "cancelling job N" and, once the queue holds none of its tasks, "job N
+ * cancelled: nothing of this sweep is left in the queue" (or, after 60 s, that it is
+ * still there); without, "left job N running (...)".  A job seen gone is dropped from
+ * DIR/slurm/jobids.  LCE_OK (the job ended) or LCE_EINTR. */
+int lce_sweep_follow(const lce_sweep *w, const lce_sweep_slurm_opts *o, const char *job, lce_sweep_tally *t,
+                     int cancel, volatile sig_atomic_t *stop, lce_sweep_progress_fn progress, void *ctx);
+
+/* The lock's other half: whether a Slurm job submitted from this folder (DIR/slurm/jobids)
+ * is still in the queue (squeue; jobs gone are dropped from the file).  1 with its id, its
+ * list file and its state ("2 running, 1 pending (Resources)"), 0 none, or LCE_EIO with
+ * err set when it cannot be told (squeue NULL -- not installed -- or failing): the caller
+ * must not run points then, they may be running there. */
+int lce_sweep_live_job(const lce_sweep *w, const char *squeue, char *job, size_t jlen, char *list, size_t llen,
+                       char *state, size_t slen, char *err, size_t errlen);
+
+/* An array task: entries [index n / tasks, (index + 1) n / tasks) of the list file of n
+ * points (tasks > 0; or, from scripts of earlier versions, tasks 0 and entries [index
+ * batch, (index + 1) batch)), each run by lce_sweep_run_point unless already complete.
+ * 0 all complete, 1 some failed, 2 interrupted, or a negative LCE code (bad list). */
+int lce_sweep_run_task(const lce_sweep *w, const char *list, long batch, long tasks, long index,
                        volatile sig_atomic_t *stop, char *err, size_t errlen);
 
 /* Slurm: estimated seconds of one run of p (cost model over steps, sections and

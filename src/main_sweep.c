@@ -2,7 +2,8 @@
  * returns exit statuses; the work is in the sweep module, sweep.h).
  *
  *   lcebeam sweep SPEC [--out DIR] [--jobs N] [--engine serial|parallel|slurm] [--yes]
- *                 [--no-submit] [--wait] [--batch N] [--sshloginfile F]
+ *                 [--no-submit] [--wait] [--attach] [--batch N] [--sshloginfile F]
+ *                 [--slurm-opt OPT]...
  *   lcebeam collect DIR
  *   lcebeam sweep-task DIR ID | DIR --list FILE --batch B --index K   (the engines')
  *
@@ -58,14 +59,24 @@ typedef struct {
     long last_done;
 } sweep_prog;
 
-static void sweep_progress(void *ctx, long done, long total, long failed, double el)
+static void sweep_progress(void *ctx, const lce_sweep_tally *t, const char *note, double el)
 {
     sweep_prog *g = ctx;
+    if (note) { /* a line of its own: a failure, a job's state */
+        if (g->tty) fputs("\r\033[K", stderr);
+        msg("%s", note);
+        fflush(stderr);
+        return;
+    }
+    long done = t->done, total = t->total;
     double eta = done > 0 ? el * (double)(total - done) / (double)done : 0.0;
+    char intr[48] = "";
+    if (t->interrupted) snprintf(intr, sizeof intr, ", %ld interrupted", t->interrupted);
     if (g->tty) {
-        fprintf(stderr, "\r  sweep: %ld/%ld points, %ld failed, %.0f s, ETA %.0f s ", done, total, failed, el, eta);
+        fprintf(stderr, "\r  sweep: %ld/%ld points, %ld failed%s, %.0f s, ETA %.0f s ", done, total, t->failed, intr,
+                el, eta);
     } else if (done == total || el - g->last >= 30 || (done - g->last_done) * 10 >= total) {
-        msg("sweep: %ld/%ld points, %ld failed, %.0f s, ETA %.0f s", done, total, failed, el, eta);
+        msg("sweep: %ld/%ld points, %ld failed%s, %.0f s, ETA %.0f s", done, total, t->failed, intr, el, eta);
         g->last = el;
         g->last_done = done;
     }
@@ -85,11 +96,37 @@ static int sweep_report(const lce_sweep *w, int rc_engine)
     return c[0] == w->n ? 0 : 3;
 }
 
+#define MAX_SLURM_OPTS 32
+
 typedef struct {
     const char *spec, *out, *engine, *sshlogin;
-    int jobs, yes, submit, wait;
+    int jobs, yes, submit, wait, attach, n_sopt;
     long batch;
+    const char *sopt[MAX_SLURM_OPTS];
+    char squeue[4096], scancel[4096];   /* found in PATH ("" if not) */
 } sweep_args;
+
+/* One sbatch option for an #SBATCH line: one word starting with '-', not one that the
+ * sweep's script sets itself.  0 or 2 after saying why. */
+static int slurm_opt_ok(const char *o)
+{
+    static const char *const OWN[] = {"--array", "-a", "--output", "-o", "--chdir", "-D", "--wait", "-W",
+                                      "--parsable", "--job-name", "-J", "--ntasks", "-n", "--error", "-e"};
+    int bad = o[0] != '-' || o[1] == '\0';
+    for (const char *c = o; *c && !bad; c++) bad = (unsigned char)*c <= ' ' || *c == 0x7f;
+    if (bad) {
+        msg("--slurm-opt: '%s' is not one sbatch option (one word starting with '-', e.g. --partition=short, "
+            "--account=proj, --time=02:00:00)", o);
+        return 2;
+    }
+    size_t n = strcspn(o, "=");
+    for (size_t k = 0; k < sizeof OWN / sizeof *OWN; k++)
+        if (strlen(OWN[k]) == n && !strncmp(o, OWN[k], n)) {
+            msg("--slurm-opt: '%s': the sweep's script sets %s itself", o, OWN[k]);
+            return 2;
+        }
+    return 0;
+}
 
 static int sweep_parse_args(int argc, char **argv, sweep_args *a)
 {
@@ -101,6 +138,12 @@ static int sweep_parse_args(int argc, char **argv, sweep_args *a)
         if (!strcmp(o, "--out") && more) a->out = argv[++i];
         else if (!strcmp(o, "--engine") && more) a->engine = argv[++i];
         else if (!strcmp(o, "--sshloginfile") && more) a->sshlogin = argv[++i];
+        else if ((!strcmp(o, "--slurm-opt") && more) || !strncmp(o, "--slurm-opt=", 12)) {
+            const char *v = o[11] == '=' ? o + 12 : argv[++i];
+            if (slurm_opt_ok(v)) return 2;
+            if (a->n_sopt == MAX_SLURM_OPTS) { msg("--slurm-opt: more than %d", MAX_SLURM_OPTS); return 2; }
+            a->sopt[a->n_sopt++] = v;
+        }
         else if ((!strcmp(o, "--jobs") || !strcmp(o, "--batch")) && more) {
             char *end;
             long v = strtol(argv[++i], &end, 10);
@@ -113,6 +156,7 @@ static int sweep_parse_args(int argc, char **argv, sweep_args *a)
         } else if (!strcmp(o, "--yes")) a->yes = 1;
         else if (!strcmp(o, "--no-submit")) a->submit = 0;
         else if (!strcmp(o, "--wait")) a->wait = 1;
+        else if (!strcmp(o, "--attach")) a->attach = 1;
         else if (o[0] != '-' && !a->spec) a->spec = o;
         else {
             msg("sweep: %s '%s' (try --help)", more || o[0] != '-' ? "unknown argument" : "missing value after", o);
@@ -120,6 +164,10 @@ static int sweep_parse_args(int argc, char **argv, sweep_args *a)
         }
     }
     if (!a->spec) { msg("sweep needs a spec file (try --help)"); return 2; }
+    if (a->n_sopt && (!a->engine || strcmp(a->engine, "slurm"))) {
+        msg("--slurm-opt: only with --engine slurm");
+        return 2;
+    }
     if (a->engine && strcmp(a->engine, "serial") && strcmp(a->engine, "parallel") && strcmp(a->engine, "slurm")) {
         msg("--engine: '%s' is not one of serial, parallel, slurm", a->engine);
         return 2;
@@ -128,7 +176,7 @@ static int sweep_parse_args(int argc, char **argv, sweep_args *a)
 }
 
 /* The spec, its scene and every point checked; the engine's program found. */
-static int sweep_check(const sweep_args *a, lce_sweep_spec **spec, char *scene, size_t slen,
+static int sweep_check(sweep_args *a, lce_sweep_spec **spec, char *scene, size_t slen,
                        char *prog, size_t plen, double *est)
 {
     char err[2048];
@@ -169,6 +217,15 @@ static int sweep_check(const sweep_args *a, lce_sweep_spec **spec, char *scene, 
         msg("--engine slurm needs sbatch (Debian package slurm-client): not found in PATH");
         return 2;
     }
+    /* squeue tells whether a job of the folder still runs (every engine asks, when the
+     * folder has submitted one), scancel cancels this sweep's own on Ctrl-C */
+    if (lce_sweep_which("squeue", a->squeue, sizeof a->squeue) != LCE_OK) a->squeue[0] = '\0';
+    if (lce_sweep_which("scancel", a->scancel, sizeof a->scancel) != LCE_OK) a->scancel[0] = '\0';
+    if (!strcmp(eng, "slurm") && a->submit && (a->wait || a->attach) && (!a->squeue[0] || !a->scancel[0])) {
+        msg("--engine slurm --%s needs squeue and scancel (Debian package slurm-client): not found in PATH",
+            a->wait ? "wait" : "attach");
+        return 2;
+    }
     return 0;
 }
 
@@ -192,21 +249,58 @@ static int sweep_launch(const sweep_args *a, lce_sweep *w, const char *prog, dou
         if (lce_sweep_longest_first(w, idx, n) != LCE_OK) msg("sweep: cannot estimate the points' costs; running them in order");
         rc = lce_sweep_run_parallel(w, prog, idx, n, &o, &g_sweep_stop, sweep_progress, &g, &pool, err, sizeof err);
     } else {
-        lce_sweep_slurm_opts o = {a->batch, est, 60.0, a->jobs, a->submit, a->wait};
-        long b = 0, m = 0;
-        rc = lce_sweep_run_slurm(w, prog, idx, n, &o, &g_sweep_stop, sweep_progress, &g, &b, &m, jobid, sizeof jobid, err,
-                                 sizeof err);
+        lce_sweep_slurm_opts o = {a->batch, est, 60.0, a->jobs, a->submit, a->wait, a->squeue, a->scancel,
+                                  a->sopt, a->n_sopt};
+        long m = 0, lo = 0, hi = 0;
+        rc = lce_sweep_run_slurm(w, prog, idx, n, &o, &g_sweep_stop, sweep_progress, &g, &m, &lo, &hi, jobid,
+                                 sizeof jobid, err, sizeof err);
         if (rc == LCE_OK && !a->submit)
-            msg("wrote %s/sweep.sbatch (%ld tasks of %ld points); submit it with: sbatch %s/sweep.sbatch",
-                    w->dir, m, b, w->dir);
-        else if (rc == LCE_OK)
-            msg("submitted job %s (%ld tasks of %ld points)%s", jobid, m, b,
-                    a->wait ? "" : "; `lcebeam collect DIR` gathers the points done so far");
+            msg("wrote %s/sweep.sbatch (%ld tasks of %ld%s%.0ld points); submit it with: sbatch %s/sweep.sbatch",
+                w->dir, m, lo, lo == hi ? "" : "-", lo == hi ? 0L : hi, w->dir);
+        else if (rc == LCE_OK && !a->wait)
+            msg("`lcebeam collect %s` gathers the points done so far; `lcebeam sweep %s --attach` (same options) "
+                "follows the job", w->dir, a->spec);
         if (rc == LCE_OK && !a->wait) { lce_free(idx); return 0; }
     }
     lce_free(idx);
     if (g.tty) fputs("\r\033[K", stderr);
     if (rc != LCE_OK && rc != LCE_EINTR) { msg("%s", err); return 1; }
+    return sweep_report(w, rc);
+}
+
+/* The lock covers a Slurm job submitted from the folder: while one is still in the queue
+ * no points are run or submitted again; --attach follows it to its end (Ctrl-C leaves it
+ * running).  -1 when there is none (go on), else the exit status. */
+static int sweep_live_job(const sweep_args *a, const lce_sweep *w)
+{
+    char job[64], list[4200], state[512], err[4400];
+    int live = lce_sweep_live_job(w, a->squeue[0] ? a->squeue : NULL, job, sizeof job, list, sizeof list, state,
+                                  sizeof state, err, sizeof err);
+    if (live < 0) { msg("%s; nothing run", err); return 1; }
+    if (live == 0) return -1;
+    if (!a->attach || !a->scancel[0]) {
+        msg("%s: Slurm job %s of this sweep is still in the queue (%s); nothing run or submitted. "
+            "`lcebeam sweep %s --attach` follows it to its end, `scancel %s` cancels it",
+            w->dir, job, state, a->spec, job);
+        return 1;
+    }
+    /* the job's points that are not complete yet: those it has still to report */
+    FILE *f = fopen(list, "r");
+    long *idx = lce_calloc((size_t)w->n, sizeof *idx), n = 0, i;
+    while (f && idx && n < w->n && fscanf(f, "%ld", &i) == 1)
+        if (i >= 0 && i < w->n && !lce_sweep_point_complete(w, i)) idx[n++] = i;
+    if (f) fclose(f);
+    lce_sweep_tally t;
+    if (!idx || lce_sweep_tally_init(&t, w, idx, n) != LCE_OK) { lce_free(idx); msg("sweep: out of memory"); return 1; }
+    lce_free(idx);
+    msg("sweep %s: attached to Slurm job %s (%s), %ld points still to report", w->dir, job, state, n);
+    sweep_prog g = {isatty(STDERR_FILENO), 0, 0};
+    lce_sweep_slurm_opts o = {0};
+    o.squeue = a->squeue;
+    o.scancel = a->scancel;
+    int rc = lce_sweep_follow(w, &o, job, &t, 0, &g_sweep_stop, sweep_progress, &g);
+    lce_sweep_tally_free(&t);
+    if (g.tty) fputs("\r\033[K", stderr);
     return sweep_report(w, rc);
 }
 
@@ -238,7 +332,8 @@ int cmd_sweep(int argc, char **argv)
         return 1;
     }
     sweep_signals();
-    rc = sweep_launch(&a, w, prog, est);
+    rc = sweep_live_job(&a, w);
+    if (rc < 0) rc = sweep_launch(&a, w, prog, est);
     close(lock);
     lce_sweep_free(w);
     return rc;
@@ -256,7 +351,7 @@ int cmd_collect(int argc, char **argv)
     return rc;
 }
 
-#define TASK_USAGE "sweep-task DIR ID | DIR --list FILE --batch B --index K | DIR --queue FILE --claim B --worker K"
+#define TASK_USAGE "sweep-task DIR ID | DIR --list FILE --tasks M --index K | DIR --queue FILE --claim B --worker K"
 
 /* sweep-task DIR ID | DIR --list FILE --batch B --index K (a Slurm array task) |
  * DIR --queue FILE --claim B --worker K (a worker of the parallel pool) */
@@ -277,7 +372,12 @@ int cmd_sweep_task(int argc, char **argv)
     } else if (argc == 9 && !strcmp(argv[3], "--list") && !strcmp(argv[5], "--batch") && !strcmp(argv[7], "--index")) {
         long b = strtol(argv[6], &end, 10), k = *end ? -1 : strtol(argv[8], &end, 10);
         if (*end || b < 1 || k < 0) { msg("sweep-task: bad --batch or --index"); lce_sweep_free(w); return 2; }
-        rc = lce_sweep_run_task(w, argv[4], b, k, &g_sweep_stop, err, sizeof err);
+        rc = lce_sweep_run_task(w, argv[4], b, 0, k, &g_sweep_stop, err, sizeof err);
+        if (rc < 0) msg("%s", err);
+    } else if (argc == 9 && !strcmp(argv[3], "--list") && !strcmp(argv[5], "--tasks") && !strcmp(argv[7], "--index")) {
+        long m = strtol(argv[6], &end, 10), k = *end ? -1 : strtol(argv[8], &end, 10);
+        if (*end || m < 1 || k < 0 || k >= m) { msg("sweep-task: bad --tasks or --index"); lce_sweep_free(w); return 2; }
+        rc = lce_sweep_run_task(w, argv[4], 0, m, k, &g_sweep_stop, err, sizeof err);
         if (rc < 0) msg("%s", err);
     } else if (argc == 9 && !strcmp(argv[3], "--queue") && !strcmp(argv[5], "--claim") && !strcmp(argv[7], "--worker")) {
         long b = strtol(argv[6], &end, 10);

@@ -37,16 +37,18 @@ int lce_sweep_run_serial(const lce_sweep *w, const long *idx, long n, volatile s
                          lce_sweep_progress_fn progress, void *ctx)
 {
     double t0 = now();
-    long failed = 0;
-    for (long k = 0; k < n; k++) {
-        if (stop && *stop) return LCE_EINTR;
-        int rc = lce_sweep_run_point(w, idx[k], stop);
-        if (rc < 0) return rc;
-        if (rc == 2) return LCE_EINTR;
-        failed += rc != 0;
-        if (progress) progress(ctx, k + 1, n, failed, now() - t0);
+    lce_sweep_tally t;
+    if (lce_sweep_tally_init(&t, w, idx, n) != LCE_OK) return LCE_ENOMEM;
+    int rc = LCE_OK;
+    for (long k = 0; k < n && rc == LCE_OK; k++) {
+        if (stop && *stop) { rc = LCE_EINTR; break; }
+        int r = lce_sweep_run_point(w, idx[k], stop);
+        lce_sweep_tally_read(&t, w, progress, ctx, now() - t0);
+        if (r < 0) rc = r;
+        else if (r == 2) rc = LCE_EINTR;
     }
-    return LCE_OK;
+    lce_sweep_tally_free(&t);
+    return rc;
 }
 
 int lce_sweep_which(const char *name, char *path, size_t len)
@@ -107,15 +109,10 @@ static pid_t start(const char *const *words, const char *out_path)
 
 /* Wait for child pid, reporting progress.log every 50 ms; *stop closes the queue (when
  * given) and forwards SIGTERM once.  The child's exit status (128 + signal when killed). */
-static int watch(const lce_sweep *w, pid_t pid, long total, const char *queue, volatile sig_atomic_t *stop,
+static int watch(const lce_sweep *w, pid_t pid, lce_sweep_tally *t, const char *queue, volatile sig_atomic_t *stop,
                  lce_sweep_progress_fn progress, void *ctx, int *stopped)
 {
-    long long off = 0;
-    long done = 0, failed = 0, first;
-    char path[PATH_MAX + 512];
-    struct stat st;
-    snprintf(path, sizeof path, "%s/progress.log", w->dir);
-    if (stat(path, &st) == 0) off = (long long)st.st_size; /* count this launch only */
+    long first;
     double t0 = now();
     int status = 0, sent = 0;
     for (;;) {
@@ -125,8 +122,7 @@ static int watch(const lce_sweep *w, pid_t pid, long total, const char *queue, v
             kill(pid, SIGTERM);
             sent = 1;
         }
-        long d = lce_sweep_progress(w, &off, &failed);
-        if (d && progress) progress(ctx, done += d, total, failed, now() - t0);
+        lce_sweep_tally_read(t, w, progress, ctx, now() - t0);
         if (r == pid || (r < 0 && errno != EINTR)) break;
         nap(0.05);
     }
@@ -329,13 +325,20 @@ int lce_sweep_run_parallel(const lce_sweep *w, const char *parallel, const long 
                           "--worker", "{}", NULL};
     for (int r = 0; rest[r]; r++) argv[a++] = rest[r];
     argv[a] = NULL;
+    lce_sweep_tally t;
+    if (lce_sweep_tally_init(&t, w, idx, n) != LCE_OK) {
+        snprintf(err, errlen, "%s: out of memory", w->dir);
+        return LCE_ENOMEM;
+    }
     pid_t pid = start(argv, NULL);
     if (pid < 0) {
         snprintf(err, errlen, "cannot start %s: %s", parallel, strerror(errno));
+        lce_sweep_tally_free(&t);
         return LCE_EIO;
     }
     int stopped = 0;
-    int code = watch(w, pid, n, queue, stop, progress, ctx, &stopped);
+    int code = watch(w, pid, &t, queue, stop, progress, ctx, &stopped);
+    lce_sweep_tally_free(&t);
     unlink(next); /* the queue is spent: a worker still alive somewhere finds it empty */
     unlink(queue);
     unlink(pool);
@@ -363,8 +366,8 @@ static void sq(char *buf, size_t len, const char *s)
     buf[o] = '\0';
 }
 
-static int slurm_script(const lce_sweep *w, const char *list, long n, long batch, long tasks,
-                        int throttle, char *err, size_t errlen)
+static int slurm_script(const lce_sweep *w, const char *list, long n, long tasks, int throttle,
+                        const lce_sweep_slurm_opts *o, char *err, size_t errlen)
 {
     char path[PATH_MAX + 512], qbin[PATH_MAX * 2 + 512], qdir[PATH_MAX * 2 + 512], qlist[PATH_MAX * 2 + 512];
     snprintf(path, sizeof path, "%s/sweep.sbatch", w->dir);
@@ -377,20 +380,23 @@ static int slurm_script(const lce_sweep *w, const char *list, long n, long batch
         return LCE_EIO;
     }
     fprintf(f, "#!/bin/sh\n"
-               "# lcebeam sweep: %ld points in %ld array tasks of up to %ld (list %s).\n"
-               "# Partition, account and time limit: sbatch's own options or SBATCH_PARTITION,\n"
-               "# SBATCH_ACCOUNT, SBATCH_TIMELIMIT.  A task ended by SIGTERM (time limit,\n"
-               "# scancel) records its running point as interrupted; the next\n"
-               "# `lcebeam sweep` over the folder reruns it.  `lcebeam collect` gathers.\n"
+               "# lcebeam sweep: %ld points in %ld array tasks (list %s; task K runs\n"
+               "# entries K n/%ld .. (K+1) n/%ld - 1).  Partition, account and time limit:\n"
+               "# `lcebeam sweep --slurm-opt` (the #SBATCH lines below the first five), or\n"
+               "# SBATCH_PARTITION, SBATCH_ACCOUNT, SBATCH_TIMELIMIT.  A task ended by SIGTERM\n"
+               "# (time limit, scancel) records its running point as interrupted; the next\n"
+               "# `lcebeam sweep` over the folder continues it from its checkpoint.\n"
                "#SBATCH --job-name=lcebeam-sweep\n"
                "#SBATCH --array=0-%ld%%%d\n"
                "#SBATCH --ntasks=1\n"
                "#SBATCH --cpus-per-task=1\n"
                "#SBATCH --chdir=%s\n"
-               "#SBATCH --output=%s/slurm/task-%%A_%%a.log\n"
-               "export OPENBLAS_NUM_THREADS=1\n"
-               "exec %s sweep-task %s --list %s --batch %ld --index \"$SLURM_ARRAY_TASK_ID\"\n",
-            n, tasks, batch, list, tasks - 1, throttle, w->dir, w->dir, qbin, qdir, qlist, batch);
+               "#SBATCH --output=%s/slurm/task-%%A_%%a.log\n",
+            n, tasks, list, tasks, tasks, tasks - 1, throttle, w->dir, w->dir);
+    for (int k = 0; k < o->n_extra; k++) fprintf(f, "#SBATCH %s\n", o->extra[k]);
+    fprintf(f, "export OPENBLAS_NUM_THREADS=1\n"
+               "exec %s sweep-task %s --list %s --tasks %ld --index \"$SLURM_ARRAY_TASK_ID\"\n",
+            qbin, qdir, qlist, tasks);
     if (ferror(f) | (fclose(f) != 0)) {
         snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
         return LCE_EIO;
@@ -401,96 +407,333 @@ static int slurm_script(const lce_sweep *w, const char *list, long n, long batch
 /* Slurm's MaxArraySize defaults to 1001: at most 1000 array tasks. */
 #define SLURM_MAX_TASKS 1000
 
-int lce_sweep_run_slurm(const lce_sweep *w, const char *sbatch, const long *idx, long n,
-                        const lce_sweep_slurm_opts *o, volatile sig_atomic_t *stop,
-                        lce_sweep_progress_fn progress, void *ctx, long *batch_used, long *tasks,
-                        char *jobid, size_t jidlen, char *err, size_t errlen)
+/* First entry of task k of m over n (task k runs [first(k), first(k + 1))). */
+static long task_first(long n, long m, long k) { return (long)((long double)k * (long double)n / (long double)m); }
+
+int lce_sweep_slurm_layout(const lce_sweep *w, long *idx, long n, const lce_sweep_slurm_opts *o, long *tasks)
 {
-    char dir[PATH_MAX + 512], list[PATH_MAX + 512], out[PATH_MAX + 512], script[PATH_MAX + 512];
-    snprintf(dir, sizeof dir, "%s/slurm", w->dir);
-    if (lce_mkdir_p(dir) != LCE_OK) {
-        snprintf(err, errlen, "%s: cannot make it: %s", dir, strerror(errno));
-        return LCE_EIO;
-    }
     long b = o->batch;
-    if (b <= 0) {
+    int fixed = b > 0;
+    if (!fixed) {
         double per = o->est_point_s > 0 ? o->est_point_s : 1.0, want = o->task_s > 0 ? o->task_s : 60.0;
         b = (long)ceil(want / per);
     }
     if (b < 1) b = 1;
     if (b > n) b = n;
-    if ((n + b - 1) / b > SLURM_MAX_TASKS) b = (n + SLURM_MAX_TASKS - 1) / SLURM_MAX_TASKS;
     long m = (n + b - 1) / b;
-    int k = o->throttle > 0 && o->throttle < m ? o->throttle : (int)m;
-    *batch_used = b;
+    /* with K slots (--jobs) and the batch chosen here, a multiple of K tasks, so that no
+     * slot idles in the last wave (100 points of a 69-point batch on 2 slots: 2 tasks of
+     * 50, not 69 and 31) */
+    if (!fixed && o->throttle > 0) m = (m + o->throttle - 1) / o->throttle * o->throttle;
+    if (m > n) m = n;
+    if (m > SLURM_MAX_TASKS) m = SLURM_MAX_TASKS;
     *tasks = m;
-    for (int v = 1;; v++) { /* a new list each launch: a queued job keeps its own */
-        snprintf(list, sizeof list, "%s/slurm/list-%d.txt", w->dir, v);
-        if (access(list, F_OK) != 0) break;
+    if (m <= 1) return LCE_OK;
+    /* longest first, dealt to the tasks in snake order (0..m-1, m-1..0, ...): equal
+     * counts (within one) and costs within the largest point's */
+    if (lce_sweep_longest_first(w, idx, n) != LCE_OK) { /* no estimate: in order, counts still equal */ }
+    long *fill = lce_calloc((size_t)m, sizeof *fill), *out = lce_calloc((size_t)n, sizeof *out);
+    if (!fill || !out) { lce_free(fill); lce_free(out); return LCE_ENOMEM; }
+    long k = 0, dir = 1;
+    for (long j = 0; j < n; j++) {
+        while (fill[k] >= task_first(n, m, k + 1) - task_first(n, m, k)) {
+            if (dir > 0) { if (k == m - 1) dir = -1; else k++; }
+            else { if (k == 0) dir = 1; else k--; }
+        }
+        out[task_first(n, m, k) + fill[k]++] = idx[j];
+        if (dir > 0) { if (k == m - 1) dir = -1; else k++; }
+        else { if (k == 0) dir = 1; else k--; }
     }
-    if (write_list(list, idx, n) != LCE_OK) {
-        snprintf(err, errlen, "%s: cannot write: %s", list, strerror(errno));
-        return LCE_EIO;
+    memcpy(idx, out, (size_t)n * sizeof *idx);
+    lce_free(fill);
+    lce_free(out);
+    return LCE_OK;
+}
+
+/* Run words (argv, NULL-terminated) in a process group of its own (a Ctrl-C on the
+ * terminal is the sweep's, not sbatch's or squeue's), stdin /dev/null, stdout and
+ * stderr into buf (NUL-terminated, cut at len).  The exit status, -1 if it did not start. */
+static int capture(const char *const *words, char *buf, size_t len)
+{
+    char store[PATH_MAX * 2 + 2048], *argv[32];
+    size_t o = 0;
+    int a = 0;
+    for (; words[a] && a < 31; a++) {
+        size_t n = strlen(words[a]) + 1;
+        if (o + n > sizeof store) return -1;
+        memcpy(store + o, words[a], n);
+        argv[a] = store + o;
+        o += n;
     }
-    if (slurm_script(w, list, n, b, m, k, err, errlen) != LCE_OK) return LCE_EIO;
-    jobid[0] = '\0';
-    if (!o->submit) return LCE_OK;
-    snprintf(script, sizeof script, "%s/sweep.sbatch", w->dir);
-    snprintf(out, sizeof out, "%s/slurm/submit.out", w->dir);
-    const char *argv[] = {sbatch, "--parsable", o->wait ? "--wait" : script, o->wait ? script : NULL, NULL};
-    pid_t pid = start(argv, out);
-    if (pid < 0) {
-        snprintf(err, errlen, "cannot start %s: %s", sbatch, strerror(errno));
-        return LCE_EIO;
+    argv[a] = NULL;
+    buf[0] = '\0';
+    int p[2];
+    if (pipe(p) != 0) return -1;
+    pid_t pid = fork();
+    if (pid < 0) { close(p[0]); close(p[1]); return -1; }
+    if (pid == 0) {
+        setpgid(0, 0);
+        int in = open("/dev/null", O_RDONLY);
+        if (in >= 0) dup2(in, 0);
+        dup2(p[1], 1);
+        dup2(p[1], 2);
+        close(p[0]);
+        close(p[1]);
+        execv(argv[0], argv);
+        _exit(127);
     }
-    int stopped = 0, code = 0;
-    if (o->wait) code = watch(w, pid, n, NULL, stop, progress, ctx, &stopped);
-    else while (waitpid(pid, &code, 0) < 0 && errno == EINTR) {}
-    if (!o->wait) code = WIFEXITED(code) ? WEXITSTATUS(code) : 128 + WTERMSIG(code);
-    FILE *f = fopen(out, "r");
-    if (f) {
-        if (fgets(jobid, (int)jidlen, f)) jobid[strcspn(jobid, ";\n")] = '\0';
-        fclose(f);
+    close(p[1]);
+    size_t got = 0;
+    char sink[512];
+    for (;;) {
+        ssize_t r = got + 1 < len ? read(p[0], buf + got, len - 1 - got) : read(p[0], sink, sizeof sink);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) break;
+        if (got + 1 < len) got += (size_t)r;
     }
-    if (jobid[0]) {
-        char ids[PATH_MAX + 512];
-        snprintf(ids, sizeof ids, "%s/slurm/jobids", w->dir);
-        FILE *j = fopen(ids, "a");
-        if (j) { fprintf(j, "%s\t%s\n", jobid, list); fclose(j); }
+    buf[got] = '\0';
+    close(p[0]);
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+/* Tasks of job `job` in the queue, as "2 running, 3 pending (Resources)" into state: 1
+ * in the queue, 0 gone, -1 squeue failed (its first line in state). */
+static int job_state(const char *squeue, const char *job, char *state, size_t len)
+{
+    char out[16384];
+    const char *argv[] = {squeue, "-h", "-r", "-j", job, "-o", "%T|%r", NULL};
+    int rc = capture(argv, out, sizeof out);
+    if (rc != 0) {
+        if (strstr(out, "Invalid job id")) return 0; /* long gone: purged from the controller */
+        snprintf(state, len, "%s exited %d: %.*s", squeue, rc, (int)strcspn(out, "\n"), out);
+        return -1;
     }
-    if (stopped) return LCE_EINTR;
-    if (!jobid[0] || (!o->wait && code != 0)) {
-        snprintf(err, errlen, "%s %s failed (exit %d; its output: %s)", sbatch, script, code, out);
-        return LCE_EIO;
+    long run = 0, pend = 0, other = 0;
+    char reason[128] = "";
+    for (char *l = out; *l; l += strcspn(l, "\n"), l += *l == '\n') {
+        size_t n = strcspn(l, "\n");
+        if (!n) continue;
+        if (!strncmp(l, "PENDING|", 8)) {
+            pend++;
+            if (!reason[0]) snprintf(reason, sizeof reason, "%.*s", (int)(n - 8 < 100 ? n - 8 : 100), l + 8);
+        } else if (!strncmp(l, "RUNNING|", 8) || !strncmp(l, "COMPLETING|", 11) || !strncmp(l, "CONFIGURING|", 12)) run++;
+        else other++;
+    }
+    if (run + pend + other == 0) return 0;
+    size_t o = 0;
+    state[0] = '\0';
+    if (run) o += (size_t)snprintf(state + o, len - o, "%ld running", run);
+    if (pend && o < len) o += (size_t)snprintf(state + o, len - o, "%s%ld pending (%s)", o ? ", " : "", pend, reason);
+    if (other && o < len) snprintf(state + o, len - o, "%s%ld in another state", o ? ", " : "", other);
+    return 1;
+}
+
+/* DIR/slurm/jobids without the line of job `job`. */
+static void forget_job(const lce_sweep *w, const char *job)
+{
+    char path[PATH_MAX + 512], tmp[PATH_MAX + 544], line[PATH_MAX + 128];
+    snprintf(path, sizeof path, "%s/slurm/jobids", w->dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+    FILE *f = fopen(path, "r");
+    if (!f) return;
+    FILE *g = fopen(tmp, "w");
+    if (!g) { fclose(f); return; }
+    size_t jl = strlen(job);
+    while (fgets(line, sizeof line, f))
+        if (strncmp(line, job, jl) || line[jl] != '\t') fputs(line, g);
+    fclose(f);
+    if (ferror(g) | (fclose(g) != 0) || rename(tmp, path) != 0) unlink(tmp);
+}
+
+int lce_sweep_live_job(const lce_sweep *w, const char *squeue, char *job, size_t jlen, char *list, size_t llen,
+                       char *state, size_t slen, char *err, size_t errlen)
+{
+    char path[PATH_MAX + 512], line[PATH_MAX + 128], j[64];
+    snprintf(path, sizeof path, "%s/slurm/jobids", w->dir);
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    int live = 0, bad = 0;
+    char gone[64][64];
+    int ngone = 0;
+    while (!live && !bad && fgets(line, sizeof line, f)) {
+        size_t n = strcspn(line, "\t\n");
+        if (n == 0 || n >= sizeof j || line[n] != '\t') continue;
+        memcpy(j, line, n);
+        j[n] = '\0';
+        if (!squeue) {
+            snprintf(err, errlen, "%s: Slurm job %s was submitted from this folder and squeue is not in PATH to tell "
+                     "whether it still runs (Debian package slurm-client); if it has ended, remove %s",
+                     w->dir, j, path);
+            bad = 1;
+            break;
+        }
+        int q = job_state(squeue, j, state, slen);
+        if (q < 0) {
+            snprintf(err, errlen, "%s: cannot tell whether Slurm job %s of this folder still runs: %s", w->dir, j, state);
+            bad = 1;
+        } else if (q > 0) {
+            live = 1;
+            snprintf(job, jlen, "%s", j);
+            snprintf(list, llen, "%.*s", (int)strcspn(line + n + 1, "\n"), line + n + 1);
+        } else if (ngone < 64) {
+            snprintf(gone[ngone++], sizeof gone[0], "%s", j);
+        }
+    }
+    fclose(f);
+    for (int k = 0; k < ngone; k++) forget_job(w, gone[k]);
+    return bad ? LCE_EIO : live;
+}
+
+int lce_sweep_follow(const lce_sweep *w, const lce_sweep_slurm_opts *o, const char *job, lce_sweep_tally *t,
+                     int cancel, volatile sig_atomic_t *stop, lce_sweep_progress_fn fn, void *ctx)
+{
+    char st[512], prev[512] = "", note[1200];
+    double t0 = now(), last_q = -1e9, t_cancel = -1.0;
+    for (;;) {
+        lce_sweep_tally_read(t, w, fn, ctx, now() - t0);
+        if (stop && *stop && t_cancel < 0) {
+            if (!cancel || !o->scancel) {
+                int q = job_state(o->squeue, job, st, sizeof st);
+                snprintf(note, sizeof note, q > 0 ? "left job %s running (%s); `scancel %s` cancels it"
+                                                  : "job %s has left the queue", job, st, job);
+                if (fn) fn(ctx, t, note, now() - t0);
+                return LCE_EINTR;
+            }
+            const char *argv[] = {o->scancel, job, NULL};
+            char out[1024];
+            int rc = capture(argv, out, sizeof out);
+            snprintf(note, sizeof note, rc == 0 ? "cancelling job %s (scancel): its running points end as interrupted"
+                                                : "scancel %s failed: %.300s", job, out);
+            if (fn) fn(ctx, t, note, now() - t0);
+            t_cancel = now();
+        }
+        if (now() - last_q >= (t_cancel >= 0 ? 0.5 : 2.0)) {
+            int q = job_state(o->squeue, job, st, sizeof st);
+            last_q = now();
+            if (q == 0) break;
+            if (strcmp(prev, st) && fn) {
+                snprintf(note, sizeof note, q < 0 ? "%s (trying again)" : "job %s: %s", q < 0 ? st : job, st);
+                fn(ctx, t, note, now() - t0);
+            }
+            snprintf(prev, sizeof prev, "%s", st);
+        }
+        if (t_cancel >= 0 && now() - t_cancel > 60.0) {
+            snprintf(note, sizeof note, "job %s is still in the queue 60 s after scancel (%s): see `squeue -j %s`",
+                     job, prev, job);
+            if (fn) fn(ctx, t, note, now() - t0);
+            return LCE_EINTR;
+        }
+        nap(0.2);
+    }
+    lce_sweep_tally_read(t, w, fn, ctx, now() - t0);
+    forget_job(w, job);
+    if (t_cancel >= 0) {
+        snprintf(note, sizeof note, "job %s cancelled: nothing of this sweep is left in the queue", job);
+        if (fn) fn(ctx, t, note, now() - t0);
+        return LCE_EINTR;
     }
     return LCE_OK;
 }
 
-int lce_sweep_run_task(const lce_sweep *w, const char *list, long batch, long index,
+int lce_sweep_run_slurm(const lce_sweep *w, const char *sbatch, const long *idx, long n,
+                        const lce_sweep_slurm_opts *o, volatile sig_atomic_t *stop,
+                        lce_sweep_progress_fn progress, void *ctx, long *tasks, long *lo, long *hi,
+                        char *jobid, size_t jidlen, char *err, size_t errlen)
+{
+    char dir[PATH_MAX + 512], list[PATH_MAX + 512], script[PATH_MAX + 512], out[4096], note[600];
+    jobid[0] = '\0';
+    snprintf(dir, sizeof dir, "%s/slurm", w->dir);
+    if (lce_mkdir_p(dir) != LCE_OK) {
+        snprintf(err, errlen, "%s: cannot make it: %s", dir, strerror(errno));
+        return LCE_EIO;
+    }
+    long *order = lce_calloc((size_t)(n > 0 ? n : 1), sizeof *order), m = 0;
+    if (!order) { snprintf(err, errlen, "%s: out of memory", w->dir); return LCE_ENOMEM; }
+    memcpy(order, idx, (size_t)n * sizeof *idx);
+    if (lce_sweep_slurm_layout(w, order, n, o, &m) != LCE_OK) {
+        lce_free(order);
+        snprintf(err, errlen, "%s: out of memory", w->dir);
+        return LCE_ENOMEM;
+    }
+    int k = o->throttle > 0 && o->throttle < m ? o->throttle : (int)m;
+    *tasks = m;
+    *lo = n / m;
+    *hi = (n + m - 1) / m;
+    for (int v = 1;; v++) { /* a new list each launch: a queued job keeps its own */
+        snprintf(list, sizeof list, "%s/slurm/list-%d.txt", w->dir, v);
+        if (access(list, F_OK) != 0) break;
+    }
+    int wrote = write_list(list, order, n);
+    lce_free(order);
+    if (wrote != LCE_OK) {
+        snprintf(err, errlen, "%s: cannot write: %s", list, strerror(errno));
+        return LCE_EIO;
+    }
+    if (slurm_script(w, list, n, m, k, o, err, errlen) != LCE_OK) return LCE_EIO;
+    if (!o->submit) return LCE_OK;
+    snprintf(script, sizeof script, "%s/sweep.sbatch", w->dir);
+    const char *argv[] = {sbatch, "--parsable", script, NULL};
+    int code = capture(argv, out, sizeof out);
+    size_t d = strspn(out, "0123456789");
+    if (code != 0 || d == 0 || d >= jidlen) {
+        snprintf(err, errlen, "%s %s failed (exit %d): %.*s", sbatch, script, code, (int)strcspn(out, "\n"), out);
+        return LCE_EIO;
+    }
+    snprintf(jobid, jidlen, "%.*s", (int)d, out);
+    /* recorded at once: the next sweep over the folder sees the job (lce_sweep_live_job) */
+    char ids[PATH_MAX + 512];
+    snprintf(ids, sizeof ids, "%s/slurm/jobids", w->dir);
+    int fd = open(ids, O_WRONLY | O_CREAT | O_APPEND, 0666);
+    if (fd >= 0) {
+        char line[PATH_MAX + 600];
+        int len = snprintf(line, sizeof line, "%s\t%s\n", jobid, list);
+        int ok = len > 0 && write(fd, line, (size_t)len) == len;
+        ok &= close(fd) == 0;
+        if (!ok) fd = -1;
+    }
+    if (lo[0] == hi[0]) snprintf(note, sizeof note, "submitted job %s (%ld tasks of %ld points)", jobid, m, *hi);
+    else snprintf(note, sizeof note, "submitted job %s (%ld tasks of %ld-%ld points)", jobid, m, *lo, *hi);
+    lce_sweep_tally t;
+    if (lce_sweep_tally_init(&t, w, idx, n) != LCE_OK) t.state = NULL;
+    if (progress) progress(ctx, &t, note, 0.0);
+    if (fd < 0) {
+        snprintf(err, errlen, "%s: cannot record job %s: %s; a second sweep would not see it", ids, jobid, strerror(errno));
+        lce_sweep_tally_free(&t);
+        return LCE_EIO;
+    }
+    if (!o->wait) { lce_sweep_tally_free(&t); return LCE_OK; }
+    if (!t.state) { snprintf(err, errlen, "%s: out of memory", w->dir); return LCE_ENOMEM; }
+    int rc = lce_sweep_follow(w, o, jobid, &t, 1, stop, progress, ctx);
+    lce_sweep_tally_free(&t);
+    return rc;
+}
+
+/* Entries [from, to) of the list file. */
+int lce_sweep_run_task(const lce_sweep *w, const char *list, long batch, long tasks, long index,
                        volatile sig_atomic_t *stop, char *err, size_t errlen)
 {
-    FILE *f = fopen(list, "r");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", list, strerror(errno));
-        return LCE_EARG;
-    }
-    long first = index * batch, k = 0, i;
+    long n = 0, *a = read_list(list, &n, err, errlen);
+    if (!a) return LCE_EARG;
+    long from = tasks > 0 ? task_first(n, tasks, index) : index * batch;
+    long to = tasks > 0 ? task_first(n, tasks, index + 1) : from + batch;
+    if (tasks > 0 && index >= tasks) from = to = n;
     int worst = 0;
-    while (worst < 2 && fscanf(f, "%ld", &i) == 1) {
-        if (k++ < first) continue;
-        if (k > first + batch) break;
+    for (long k = from; k < to && k < n && worst < 2; k++) {
+        long i = a[k];
         if (i < 0 || i >= w->n) {
             snprintf(err, errlen, "%s: point %ld is not in the sweep (0..%ld)", list, i, w->n - 1);
-            fclose(f);
+            lce_free(a);
             return LCE_EARG;
         }
         if (stop && *stop) { worst = 2; break; }
         if (lce_sweep_point_complete(w, i)) continue;
         int rc = lce_sweep_run_point(w, i, stop);
-        if (rc < 0) { fclose(f); snprintf(err, errlen, "point %ld: %s", i, lce_strerror(rc)); return rc; }
+        if (rc < 0) { lce_free(a); snprintf(err, errlen, "point %ld: %s", i, lce_strerror(rc)); return rc; }
         if (rc > worst) worst = rc;
     }
-    fclose(f);
+    lce_free(a);
     return worst;
 }
 

@@ -314,7 +314,7 @@ static void last_line(const lce_sweep *w, const char *log, char *msg, size_t len
 
 /* point.tsv of point i and a line of progress.log. */
 static int record(const lce_sweep *w, long i, const char *status, int code, double start, double wall,
-                  double cpu, const char *msg)
+                  double cpu, const char *msg, int continued)
 {
     char path[PATH_MAX + 512], text[2048], host[256] = "?", id[32];
     gethostname(host, sizeof host);
@@ -322,8 +322,8 @@ static int record(const lce_sweep *w, long i, const char *status, int code, doub
     lce_sweep_id(w, i, id, sizeof id);
     int n = snprintf(text, sizeof text,
                      "id\t%s\nindex\t%ld\nstatus\t%s\nexit\t%d\nstart_unix_s\t%.6f\nwall_s\t%.6f\ncpu_s\t%.6f\n"
-                     "host\t%s\nmessage\t%s\n",
-                     id, i, status, code, start, wall, cpu, host, msg);
+                     "host\t%s\ncontinued\t%d\nmessage\t%s\n",
+                     id, i, status, code, start, wall, cpu, host, continued, msg);
     point_file(w, i, "point.tsv", path, sizeof path);
     if (n < 0 || write_atomic(path, text, (size_t)(n < (int)sizeof text ? n : (int)sizeof text - 1), 0) != LCE_OK)
         return LCE_EIO;
@@ -372,27 +372,20 @@ static pid_t spawn(char *const *argv, int fd)
     _exit(127);
 }
 
-int lce_sweep_run_point(const lce_sweep *w, long i, volatile sig_atomic_t *stop)
+/* Run argv for point i with its output into run.log (appended when `append`) and wait,
+ * forwarding *stop as one SIGTERM (lce_sweep_run_point).  The wait status into *st,
+ * whether a stop was seen into *stopped; LCE_OK, or LCE_EIO (*started 0 when nothing
+ * ran). */
+static int run_child(const lce_sweep *w, long i, char *const *argv, int append, volatile sig_atomic_t *stop,
+                     int *st, int *stopped, int *sent_out)
 {
-    char store[16384], *argv[2 * LCE_PARAMS_MAXKEYS + 8], path[PATH_MAX + 512], line[20000], msg[1024];
-    if (lce_sweep_point_argv(w, i, store, sizeof store, argv, (int)(sizeof argv / sizeof *argv)) < 0) return LCE_EARG;
-    point_file(w, i, NULL, path, sizeof path);
-    if (lce_mkdir_p(path) != LCE_OK) return LCE_EIO;
-    point_file(w, i, "point.tsv", path, sizeof path);
-    unlink(path); /* a stale record must not outlive the run it describes */
-    shell_line(argv, line, sizeof line);
-    point_file(w, i, "command", path, sizeof path);
-    if (write_atomic(path, line, strlen(line), 0) != LCE_OK) return LCE_EIO;
+    char path[PATH_MAX + 512];
     point_file(w, i, "run.log", path, sizeof path);
-    int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    int fd = open(path, O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0666);
     if (fd < 0) return LCE_EIO;
-    setenv("OPENBLAS_NUM_THREADS", "1", 1); /* what `command` says: one thread per point */
-    struct timespec t_unix;
-    clock_gettime(CLOCK_REALTIME, &t_unix);
-    double c0 = children_cpu(), t0 = now();
     pid_t pid = (stop && *stop) ? -1 : spawn(argv, fd);
     close(fd);
-    if (pid < 0) return stop && *stop ? 2 : LCE_EIO;
+    if (pid < 0) return stop && *stop ? LCE_EINTR : LCE_EIO;
     /* The point runs in a process group of its own (spawn), so that a signal meant for
      * the sweep -- Ctrl-C on the terminal, GNU parallel's SIGTERM to its job's group --
      * reaches it only as the one SIGTERM forwarded here: a second one would end the run
@@ -400,27 +393,103 @@ int lce_sweep_run_point(const lce_sweep *w, long i, volatile sig_atomic_t *stop)
      * Slurm signals every process of the job whatever its group: under Slurm the point
      * gets STOP_GRACE_S to end on Slurm's signal before SIGTERM is forwarded. */
     const double grace = getenv("SLURM_JOB_ID") ? STOP_GRACE_S : 0.0;
-    int st = 0, sent = 0;
+    int sent = 0;
     double t_stop = -1.0;
+    *st = 0;
     for (;;) {
         int asked = stop && *stop;
         if (asked && t_stop < 0) t_stop = now();
         if (asked && !sent && now() - t_stop >= grace) { kill(pid, SIGTERM); sent = 1; }
-        pid_t r = waitpid(pid, &st, asked && !sent ? WNOHANG : 0); /* EINTR: a handler ran */
+        pid_t r = waitpid(pid, st, asked && !sent ? WNOHANG : 0); /* EINTR: a handler ran */
         if (r == pid) break;
         if (r < 0 && errno != EINTR) return LCE_EIO;
         if (r == 0) nap(0.01);
     }
+    *stopped = t_stop >= 0;
+    *sent_out = sent;
+    return LCE_OK;
+}
+
+/* Whether point i stopped unfinished with a checkpoint to continue from: its record says
+ * interrupted, or it has none (killed before it could write one: SIGKILL, a lost node),
+ * and checkpoint.partial.bin is there.  A failed point starts again from t = 0 (its
+ * checkpoint holds the state it failed at). */
+static int can_continue(const lce_sweep *w, long i)
+{
+    char path[PATH_MAX + 512], st[64];
+    struct stat sb;
+    point_file(w, i, "checkpoint.partial.bin", path, sizeof path);
+    if (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode)) return 0;
+    point_file(w, i, "point.tsv", path, sizeof path);
+    char *rec = slurp(path, NULL, 1L << 20);
+    int ok = !rec || (kv_get(rec, "status", st, sizeof st) && !strcmp(st, "interrupted"));
+    lce_free(rec);
+    return ok;
+}
+
+/* The files a complete point does not keep (sweep.h, LCE_KEEP_*). */
+static void prune(const lce_sweep *w, long i)
+{
+    static const struct { const char *file; int bit; } F[] = {
+        {"history.tsv", LCE_KEEP_HISTORY}, {"shapes.tsv", LCE_KEEP_SHAPES},
+        {"profiles.tsv", LCE_KEEP_SHAPES}, {"checkpoint.bin", LCE_KEEP_CHECKPOINT}};
+    char path[PATH_MAX + 512];
+    for (size_t k = 0; k < sizeof F / sizeof *F; k++)
+        if (!(w->spec->keep & F[k].bit)) {
+            point_file(w, i, F[k].file, path, sizeof path);
+            unlink(path);
+        }
+}
+
+int lce_sweep_run_point(const lce_sweep *w, long i, volatile sig_atomic_t *stop)
+{
+    char store[16384], *argv[2 * LCE_PARAMS_MAXKEYS + 8], path[PATH_MAX + 512], line[20000], msg[1024];
+    char dir[PATH_MAX + 512], *cargv[5];
+    if (lce_sweep_point_argv(w, i, store, sizeof store, argv, (int)(sizeof argv / sizeof *argv)) < 0) return LCE_EARG;
+    point_file(w, i, NULL, dir, sizeof dir);
+    if (lce_mkdir_p(dir) != LCE_OK) return LCE_EIO;
+    int cont = can_continue(w, i);
+    point_file(w, i, "point.tsv", path, sizeof path);
+    unlink(path); /* a stale record must not outlive the run it describes */
+    shell_line(argv, line, sizeof line);
+    point_file(w, i, "command", path, sizeof path);
+    if (write_atomic(path, line, strlen(line), 0) != LCE_OK) return LCE_EIO;
+    setenv("OPENBLAS_NUM_THREADS", "1", 1); /* what `command` says: one thread per point */
+    struct timespec t_unix;
+    clock_gettime(CLOCK_REALTIME, &t_unix);
+    double c0 = children_cpu(), t0 = now();
+    int st = 0, stopped = 0, sent = 0, rc;
+    if (cont) {
+        /* `run --continue`: the interrupted run goes on from its checkpoint, bit for bit
+         * the history of an uninterrupted run (docs/checkpoint.md) */
+        cargv[0] = argv[0];
+        cargv[1] = "run";
+        cargv[2] = "--continue";
+        cargv[3] = dir;
+        cargv[4] = NULL;
+        rc = run_child(w, i, cargv, 1, stop, &st, &stopped, &sent);
+        /* a checkpoint the run refuses (exit 2: unreadable, another version's): from t = 0 */
+        if (rc == LCE_OK && !stopped && WIFEXITED(st) && WEXITSTATUS(st) == 2) {
+            cont = 0;
+            rc = run_child(w, i, argv, 1, stop, &st, &stopped, &sent);
+        }
+    } else {
+        rc = run_child(w, i, argv, 0, stop, &st, &stopped, &sent);
+    }
+    if (rc == LCE_EINTR) return 2;
+    if (rc != LCE_OK) return rc;
+    point_file(w, i, "run.log", path, sizeof path);
     double wall = now() - t0, cpu = children_cpu() - c0;
     int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     int complete = code == 0 && lce_sweep_point_complete(w, i);
-    int intr = !complete && (sent || t_stop >= 0 || WIFSIGNALED(st) || code == 130 || code == 143 || code == 129);
+    int intr = !complete && (sent || stopped || WIFSIGNALED(st) || code == 130 || code == 143 || code == 129);
     const char *status = complete ? "complete" : intr ? "interrupted" : "failed";
     if (complete) snprintf(msg, sizeof msg, "-");
     else last_line(w, path, msg, sizeof msg);
     if (code == 127 && !complete) snprintf(msg, sizeof msg, "cannot execute %.900s", w->bin);
     double start = (double)t_unix.tv_sec + 1e-9 * (double)t_unix.tv_nsec;
-    if (record(w, i, status, code, start, wall, cpu, msg) != LCE_OK) return LCE_EIO;
+    if (complete) prune(w, i);
+    if (record(w, i, status, code, start, wall, cpu, msg, cont) != LCE_OK) return LCE_EIO;
     return complete ? 0 : intr ? 2 : 1;
 }
 
@@ -435,31 +504,90 @@ long lce_sweep_pending(const lce_sweep *w, long *idx, long max)
     return n;
 }
 
-long lce_sweep_progress(const lce_sweep *w, long long *offset, long *failed)
+enum { T_OUT = 0, T_TODO, T_COMPLETE, T_FAILED, T_INTERRUPTED };
+
+int lce_sweep_tally_init(lce_sweep_tally *t, const lce_sweep *w, const long *idx, long n)
 {
-    char path[PATH_MAX + 512], buf[65536];
+    char path[PATH_MAX + 512];
+    struct stat st;
+    memset(t, 0, sizeof *t);
+    t->state = lce_calloc((size_t)(w->n > 0 ? w->n : 1), 1);
+    if (!t->state) return LCE_ENOMEM;
+    for (long k = 0; k < n; k++)
+        if (idx[k] >= 0 && idx[k] < w->n && t->state[idx[k]] == T_OUT) {
+            t->state[idx[k]] = T_TODO;
+            t->total++;
+        }
+    snprintf(path, sizeof path, "%s/progress.log", w->dir);
+    if (stat(path, &st) == 0) t->offset = (long long)st.st_size; /* this launch's lines only */
+    return LCE_OK;
+}
+
+void lce_sweep_tally_free(lce_sweep_tally *t)
+{
+    lce_free(t->state);
+    t->state = NULL;
+}
+
+/* A line "ID\tSTATUS\tWALL" of progress.log into the tally; 1 when it changed it, 2
+ * when the point is newly failed. */
+static int tally_line(lce_sweep_tally *t, const lce_sweep *w, const char *line, size_t len, long *pt)
+{
+    char *end;
+    long i = strtol(line, &end, 10);
+    if (end == line || *end != '\t' || i < 0 || i >= w->n || t->state[i] == T_OUT) return 0;
+    const char *st = end + 1;
+    size_t sl = (size_t)(line + len - st);
+    int to = sl >= 8 && !strncmp(st, "complete", 8) ? T_COMPLETE : sl >= 11 && !strncmp(st, "interrupted", 11)
+                                                                     ? T_INTERRUPTED : T_FAILED;
+    int from = t->state[i];
+    if (from == to) return 0;
+    /* a point counts once, by its latest line (a rerun of the same point, by a task
+     * Slurm requeued, moves it instead of adding one) */
+    long *c[] = {NULL, NULL, &t->complete, &t->failed, &t->interrupted};
+    if (from == T_TODO) t->done++;
+    else (*c[from])--;
+    (*c[to])++;
+    t->state[i] = (unsigned char)to;
+    *pt = i;
+    return to == T_FAILED ? 2 : 1;
+}
+
+long lce_sweep_tally_read(lce_sweep_tally *t, const lce_sweep *w, lce_sweep_progress_fn fn, void *ctx, double el)
+{
+    char path[PATH_MAX + 512], buf[65536], id[32], rec[PATH_MAX + 512], m[600], note[800];
     snprintf(path, sizeof path, "%s/progress.log", w->dir);
     int fd = open(path, O_RDONLY);
     if (fd < 0) return 0;
-    long lines = 0;
-    if (lseek(fd, (off_t)*offset, SEEK_SET) == (off_t)*offset) {
+    long changed = 0;
+    if (lseek(fd, (off_t)t->offset, SEEK_SET) == (off_t)t->offset) {
         ssize_t got;
         while ((got = read(fd, buf, sizeof buf)) > 0) {
-            /* count whole lines only: a line being written is counted next time */
+            /* whole lines only: a line being written is read next time */
             ssize_t last = -1;
             for (ssize_t k = 0; k < got; k++)
                 if (buf[k] == '\n') {
-                    const char *tab = memchr(buf + last + 1, '\t', (size_t)(k - last));
-                    if (failed && tab && strncmp(tab + 1, "complete", 8)) (*failed)++;
-                    lines++;
+                    long i = -1;
+                    int r = tally_line(t, w, buf + last + 1, (size_t)(k - last - 1), &i);
+                    changed += r != 0;
+                    if (r == 2 && fn) { /* a failure as it happens, with the run's own last word */
+                        lce_sweep_id(w, i, id, sizeof id);
+                        point_file(w, i, "point.tsv", rec, sizeof rec);
+                        char *text = slurp(rec, NULL, 1L << 20);
+                        if (!text || !kv_get(text, "message", m, sizeof m)) snprintf(m, sizeof m, "-");
+                        lce_free(text);
+                        snprintf(note, sizeof note, "point %s failed: %s", id, m);
+                        fn(ctx, t, note, el);
+                    }
                     last = k;
                 }
-            *offset += last + 1;
+            t->offset += last + 1;
             if (last + 1 < got) break;
         }
     }
     close(fd);
-    return lines;
+    if (changed && fn) fn(ctx, t, NULL, el);
+    return changed;
 }
 
 int lce_sweep_lock(const lce_sweep *w, int *fd, long *holder)

@@ -155,6 +155,34 @@ static int unknown_key(const lce_sweep_spec *s, int line, const char *k, size_t 
     return LCE_EPARSE;
 }
 
+/* The sweep's own key `keep = WORD, ...`: the files of a complete point kept beside its
+ * summary (sweep.h).  Not an axis: the words are one setting for every point. */
+static const char *const KEEP_WORDS[] = {"history", "shapes", "checkpoint"};
+
+static int parse_keep(lce_sweep_spec *s, int line, const char *va, const char *vb, char *err, size_t errlen)
+{
+    if (s->keep_line) return fail(s, line, "keep", 4, err, errlen, "duplicate key (first set on line %d)", s->keep_line);
+    int keep = 0;
+    while (va < vb) {
+        const char *e = memchr(va, ',', (size_t)(vb - va)), *a = va, *b = e ? e : vb;
+        trim(&a, &b);
+        size_t n = (size_t)(b - a);
+        int bit = -1;
+        for (int k = 0; k < 3; k++)
+            if (n == strlen(KEEP_WORDS[k]) && !memcmp(a, KEEP_WORDS[k], n)) bit = 1 << k;
+        if (n == 3 && !memcmp(a, "all", 3)) bit = LCE_KEEP_ALL;
+        if (n == 7 && !memcmp(a, "summary", 7)) bit = 0;
+        if (bit < 0)
+            return fail(s, line, "keep", 4, err, errlen, "'%.*s' is not one of summary, history, shapes, checkpoint, all",
+                        (int)(n < 60 ? n : 60), a);
+        keep |= bit;
+        va = e ? e + 1 : vb;
+    }
+    s->keep = keep;
+    s->keep_line = line;
+    return LCE_OK;
+}
+
 /* One line "key = value" (comment removed). 1 blank, LCE_OK, or an error. */
 static int parse_line(lce_sweep_spec *s, const char *p, size_t len, int line, char *err,
                       size_t errlen)
@@ -183,6 +211,7 @@ static int parse_line(lce_sweep_spec *s, const char *p, size_t len, int line, ch
         s->scene_line = line;
         return LCE_OK;
     }
+    if (kl == 4 && !memcmp(ka, "keep", 4)) return parse_keep(s, line, va, vb, err, errlen);
     if (!known_key(ka, kl)) return unknown_key(s, line, ka, kl, err, errlen);
     for (int k = 0; k < s->n_lines; k++)
         if (strlen(s->line[k].key) == kl && !memcmp(s->line[k].key, ka, kl))
@@ -335,6 +364,12 @@ int lce_sweep_spec_write(const lce_sweep_spec *s, const char *scene, char *buf, 
 #define PUT(...) do { int n_ = snprintf(o < len ? buf + o : NULL, o < len ? len - o : 0, __VA_ARGS__); \
                       o += n_ > 0 ? (size_t)n_ : 0; } while (0)
     PUT("scene = %s\n", scene);
+    if (s->keep) { /* only when asked: a folder made before the key reads back the same */
+        PUT("keep = ");
+        for (int k = 0, first = 1; k < 3; k++)
+            if (s->keep & (1 << k)) { PUT("%s%s", first ? "" : ", ", KEEP_WORDS[k]); first = 0; }
+        PUT("\n");
+    }
     for (int k = 0; k < s->n_lines; k++) {
         const lce_sweep_line *l = &s->line[k];
         PUT("%s = ", l->key);

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -249,7 +250,11 @@ START_TEST(serial_resume_and_failure)
     t = read_all(path, &n);
     ck_assert_msg(t && strstr(t, " run ") && strstr(t, "--set split_max=30 --set J=200 --out "), "%s", t);
     free(t);
-    ck_assert(exists(dir, "points/0001/history.tsv") && exists(dir, "points/0001/summary.tsv"));
+    /* lean by default: a complete point keeps its summary (and its record), not its
+     * history or checkpoint; a failed one keeps everything it wrote */
+    ck_assert(!exists(dir, "points/0001/history.tsv") && exists(dir, "points/0001/summary.tsv"));
+    ck_assert(!exists(dir, "points/0001/checkpoint.bin") && exists(dir, "points/0001/point.tsv"));
+    ck_assert(exists(dir, "points/0002/history.partial.tsv"));
     /* resume: complete points are kept (their files untouched), the failed ones rerun */
     struct stat s0, s1;
     snprintf(path, sizeof path, "%s/points/0000/summary.tsv", dir);
@@ -317,6 +322,318 @@ START_TEST(sigterm_interrupts_a_point)
 }
 END_TEST
 
+/* ---- keep, continuing an interrupted point, bytes a point ------------------------------ */
+
+/* Rows of a table without its '#' lines (the run id is in line 2). */
+static char *rows_of(const char *path)
+{
+    size_t n;
+    char *t = read_all(path, &n);
+    if (!t) return NULL;
+    size_t o = 0;
+    for (char *line = t; *line;) {
+        char *end = strchr(line, '\n');
+        size_t l = end ? (size_t)(end - line) + 1 : strlen(line);
+        if (line[0] != '#') { memmove(t + o, line, l); o += l; }
+        line += l;
+    }
+    t[o] = '\0';
+    return t;
+}
+
+static long lines_of(const char *path)
+{
+    size_t n;
+    char *t = read_all(path, &n);
+    long k = 0;
+    for (char *c = t; c && *c; c++) k += *c == '\n';
+    free(t);
+    return t ? k : -1;
+}
+
+START_TEST(interrupted_point_continues_bit_identical)
+{
+    /* a point interrupted with SIGTERM continues from its checkpoint on resume (`run
+     * --continue`), and its history equals, row for row and bit for bit, the history of
+     * the same point run without interruption; keep = history keeps history.tsv and
+     * drops the shapes */
+    char spec[PATH_MAX + 32], dir[PATH_MAX + 32], ref[PATH_MAX + 32], e[16384], path[PATH_MAX + 64];
+    char po[PATH_MAX + 16], pe[PATH_MAX + 16];
+    snprintf(spec, sizeof spec, "%s/k.sweep", tmp);
+    snprintf(dir, sizeof dir, "%s/kc", tmp);
+    snprintf(ref, sizeof ref, "%s/kr", tmp);
+    write_file(spec, "scene = oscill\nkeep = history\nt_end = 3\ndt_shape = 0.5\nJ = 1e4, 2e4\n");
+    const char *args[] = {"sweep", spec, "--out", dir, "--engine", "serial", NULL};
+    const char *rargs[] = {"sweep", spec, "--out", ref, "--engine", "serial", NULL};
+    ck_assert_msg(lcebeam(rargs, e, sizeof e) == 0, "%s", e);
+    snprintf(po, sizeof po, "%s/o.txt", tmp);
+    snprintf(pe, sizeof pe, "%s/e.txt", tmp);
+    pid_t pid = bin_spawn(bin, root, args, po, pe);
+    /* until point 0 has 1000 of its 3001 rows and a checkpoint */
+    snprintf(path, sizeof path, "%s/points/0000/history.partial.tsv", dir);
+    for (int k = 0; k < 3000 && lines_of(path) < 1002; k++) nap_ms(10);
+    ck_assert_int_ge(lines_of(path), 1002);
+    kill(pid, SIGTERM);
+    ck_assert_int_eq(bin_wait(pid), 143);
+    ck_assert(exists(dir, "points/0000/checkpoint.partial.bin"));
+    ck_assert_msg(lcebeam(args, e, sizeof e) == 0, "%s", e);
+    fprintf(stderr, "%s", e);
+    snprintf(path, sizeof path, "%s/points/0000/point.tsv", dir);
+    size_t n;
+    char *rec = read_all(path, &n);
+    ck_assert_msg(rec && strstr(rec, "\ncontinued\t1\n"), "%s", rec ? rec : "no point.tsv");
+    free(rec);
+    snprintf(path, sizeof path, "%s/points/0000/summary.tsv", dir);
+    char *sum = read_all(path, &n);
+    ck_assert_msg(sum && strstr(sum, "\ncontinued_from\t") && strstr(sum, "\nstatus\tcomplete\n"), "%s", sum);
+    /* the osc_* metrics too: the continued run's summary has the uninterrupted one's */
+    snprintf(path, sizeof path, "%s/points/0000/summary.tsv", ref);
+    char *rsum = read_all(path, &n);
+    ck_assert_ptr_nonnull(rsum);
+    const char *keys[] = {"\nosc_state\t", "\nosc_freq_Hz\t", "\nosc_amp_m\t", "\nosc_growth_per_s\t", NULL};
+    for (int k = 0; keys[k]; k++) {
+        const char *a = strstr(sum, keys[k]), *b = strstr(rsum, keys[k]);
+        ck_assert_msg(a && b, "%s missing", keys[k] + 1);
+        size_t la = strcspn(a + 1, "\n"), lb = strcspn(b + 1, "\n");
+        ck_assert_msg(la == lb && !memcmp(a, b, la), "%.*s against %.*s", (int)la, a + 1, (int)lb, b + 1);
+    }
+    free(sum);
+    free(rsum);
+    char pa[PATH_MAX + 64], pb[PATH_MAX + 64];
+    snprintf(pa, sizeof pa, "%s/points/0000/history.tsv", dir);
+    snprintf(pb, sizeof pb, "%s/points/0000/history.tsv", ref);
+    char *ra = rows_of(pa), *rb = rows_of(pb);
+    ck_assert_msg(ra && rb, "history.tsv kept with keep = history");
+    long rows = 0;
+    for (char *c = ra; *c; c++) rows += *c == '\n';
+    ck_assert_int_eq(rows, 3001);
+    ck_assert_msg(!strcmp(ra, rb), "the continued point's history differs from the uninterrupted one's");
+    free(ra);
+    free(rb);
+    /* keep = history: the shapes and the checkpoint go */
+    ck_assert(!exists(dir, "points/0000/shapes.tsv") && !exists(ref, "points/0001/shapes.tsv"));
+    ck_assert(!exists(dir, "points/0000/checkpoint.bin") && exists(ref, "points/0001/history.tsv"));
+    /* the keep line is part of the sweep: the canonical spec has it */
+    snprintf(path, sizeof path, "%s/sweep.spec", dir);
+    char *cs = read_all(path, &n);
+    ck_assert_msg(cs && strstr(cs, "\nkeep = history\n"), "%s", cs);
+    free(cs);
+}
+END_TEST
+
+/* Bytes of the files in folder d (not below). */
+static long folder_bytes(const char *d)
+{
+    DIR *dd = opendir(d);
+    if (!dd) return -1;
+    long b = 0;
+    struct dirent *e;
+    char path[2 * PATH_MAX];
+    while ((e = readdir(dd))) {
+        struct stat st;
+        snprintf(path, sizeof path, "%s/%.*s", d, (int)(PATH_MAX - 1), e->d_name);
+        if (stat(path, &st) == 0 && S_ISREG(st.st_mode)) b += (long)st.st_size;
+    }
+    closedir(dd);
+    return b;
+}
+
+START_TEST(bytes_a_point_at_the_defaults)
+{
+    /* the default keeps a point's summary, record, command and log: a few kB, whatever
+     * the run's history (oscill over 1 s: 1001 rows, ~380 kB, and 3 snapshots) */
+    char spec[PATH_MAX + 32], dir[PATH_MAX + 32], e[8192], path[PATH_MAX + 64];
+    snprintf(spec, sizeof spec, "%s/b.sweep", tmp);
+    snprintf(dir, sizeof dir, "%s/bp", tmp);
+    write_file(spec, "scene = oscill\nt_end = 1\nJ = 1e4, 2e4\n");
+    const char *args[] = {"sweep", spec, "--out", dir, "--engine", "serial", NULL};
+    ck_assert_msg(lcebeam(args, e, sizeof e) == 0, "%s", e);
+    for (int id = 0; id < 2; id++) {
+        snprintf(path, sizeof path, "%s/points/%04d", dir, id);
+        long b = folder_bytes(path);
+        fprintf(stderr, "sweep: point %d keeps %ld bytes at the defaults\n", id, b);
+        ck_assert_int_gt(b, 1000);
+        ck_assert_int_lt(b, 16384);
+        ck_assert(!exists(path, "history.tsv") && !exists(path, "shapes.tsv") && !exists(path, "profiles.tsv") &&
+                  !exists(path, "checkpoint.bin") && exists(path, "summary.tsv"));
+    }
+    /* keep: a bad word is a located error */
+    write_file(spec, "scene = oscill\nt_end = 1\nkeep = history, everything\n");
+    ck_assert_int_eq(lcebeam(args, e, sizeof e), 2);
+    ck_assert_msg(strstr(e, "b.sweep:3: key 'keep': 'everything' is not one of summary, history, shapes, checkpoint, all"),
+                  "%s", e);
+}
+END_TEST
+
+/* ---- the layout of a Slurm job array ------------------------------------------------- */
+
+static lce_sweep *folder(const char *name, const char *text)
+{
+    char spec[PATH_MAX + 32], dir[PATH_MAX + 32], err[1024], scene[4096];
+    snprintf(spec, sizeof spec, "%s/%s.sweep", tmp, name);
+    snprintf(dir, sizeof dir, "%s/%s", tmp, name);
+    write_file(spec, text);
+    lce_sweep_spec *s = NULL;
+    ck_assert_msg(lce_sweep_spec_read(spec, &s, err, sizeof err) == LCE_OK, "%s", err);
+    char cwd[PATH_MAX];
+    ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
+    ck_assert_int_eq(chdir(root), 0); /* data/NAME.scene */
+    ck_assert_msg(lce_sweep_scene_path(s, scene, sizeof scene, err, sizeof err) == LCE_OK, "%s", err);
+    lce_sweep *w = NULL;
+    ck_assert_msg(lce_sweep_open_new(dir, s, scene, bin, &w, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_int_eq(chdir(cwd), 0);
+    lce_sweep_spec_free(s);
+    return w;
+}
+
+START_TEST(slurm_tasks_balanced)
+{
+    lce_sweep *w = folder("lay", "scene = oscill\nt_end = 1\nJ = lin(1e3, 1e4, 100)\n");
+    long idx[100], m = 0;
+    /* the issue's case: 100 points, a 60-s task of 0.87-s points is 69 of them; --jobs 2
+     * made tasks of 69 and 31 */
+    lce_sweep_slurm_opts o = {0};
+    o.est_point_s = 0.87;
+    o.task_s = 60;
+    o.throttle = 2;
+    for (int k = 0; k < 100; k++) idx[k] = k;
+    ck_assert_int_eq(lce_sweep_slurm_layout(w, idx, 100, &o, &m), LCE_OK);
+    ck_assert_int_eq(m, 2); /* entries [0, 50) and [50, 100) */
+    /* 40-point tasks would be 3; on 2 slots the third would run alone: 4 tasks of 25 */
+    o.est_point_s = 1.5;
+    ck_assert_int_eq(lce_sweep_slurm_layout(w, idx, 100, &o, &m), LCE_OK);
+    ck_assert_int_eq(m, 4);
+    o.throttle = 3;
+    ck_assert_int_eq(lce_sweep_slurm_layout(w, idx, 100, &o, &m), LCE_OK);
+    ck_assert_int_eq(m, 3);
+    /* an explicit --batch is kept: ceil(100 / 30) = 4 tasks whatever the slots */
+    o.batch = 30;
+    ck_assert_int_eq(lce_sweep_slurm_layout(w, idx, 100, &o, &m), LCE_OK);
+    ck_assert_int_eq(m, 4);
+    int seen[100] = {0};
+    for (int k = 0; k < 100; k++) seen[idx[k]]++;
+    for (int k = 0; k < 100; k++) ck_assert_int_eq(seen[k], 1);
+    lce_sweep_free(w);
+
+    /* costs: t_end 0.5 .. 8 s, two points each; two tasks of 5 in index order would be
+     * 0.5+0.5+1+1+2 against 2+4+4+8+8 s; dealt longest first in snake order their
+     * estimated costs differ by less than the largest point's */
+    w = folder("cost", "scene = oscill\nt_end = 0.5, 1, 2, 4, 8\nJ = 1e3, 2e3\n");
+    lce_sweep_slurm_opts c = {0};
+    c.batch = 5;
+    long id2[10], m2 = 0;
+    for (int k = 0; k < 10; k++) id2[k] = k;
+    ck_assert_int_eq(lce_sweep_slurm_layout(w, id2, 10, &c, &m2), LCE_OK);
+    ck_assert_int_eq(m2, 2);
+    static lce_params base, p;
+    char err[1024];
+    lce_params_defaults(&base);
+    ck_assert_int_eq(lce_params_read_file(&base, w->scene, err, sizeof err), LCE_OK);
+    double cost[2] = {0, 0}, big = 0;
+    for (int k = 0; k < 10; k++) {
+        ck_assert_int_eq(lce_sweep_point_params(w->spec, &base, id2[k], &p, err, sizeof err), LCE_OK);
+        double e = lce_sweep_cost_estimate(&p);
+        cost[k >= 5] += e;
+        if (e > big) big = e;
+    }
+    fprintf(stderr, "slurm layout: task costs %.3g and %.3g s (largest point %.3g s)\n", cost[0], cost[1], big);
+    ck_assert(fabs(cost[0] - cost[1]) < big);
+    lce_sweep_free(w);
+}
+END_TEST
+
+/* ---- the progress tally ------------------------------------------------------------------ */
+
+START_TEST(progress_counts_each_point_once)
+{
+    lce_sweep *w = folder("tal", "scene = oscill\nt_end = 1\nJ = 1e3, 2e3, 3e3, 4e3, 5e3, 6e3\n");
+    long idx[4] = {0, 1, 2, 3};
+    char path[PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/progress.log", w->dir);
+    write_file(path, "0004\tcomplete\t1.0\n"); /* before the launch: not counted */
+    lce_sweep_tally t;
+    ck_assert_int_eq(lce_sweep_tally_init(&t, w, idx, 4), LCE_OK);
+    ck_assert_int_eq(t.total, 4);
+    FILE *f = fopen(path, "a");
+    fputs("0000\tcomplete\t1.0\n0001\tinterrupted\t0.5\n", f);
+    fclose(f);
+    lce_sweep_tally_read(&t, w, NULL, NULL, 1.0);
+    /* an interrupted point is not a failed one */
+    ck_assert(t.done == 2 && t.complete == 1 && t.interrupted == 1 && t.failed == 0);
+    f = fopen(path, "a");
+    /* point 1 rerun (a requeued task), point 5 of another launch, point 2 failed twice
+     * (a second job over the same points), a line being written */
+    fputs("0001\tcomplete\t1.0\n0005\tfailed\t1.0\n0002\tfailed\t1.0\n0002\tfailed\t1.0\n0003\tcompl", f);
+    fclose(f);
+    lce_sweep_tally_read(&t, w, NULL, NULL, 2.0);
+    ck_assert(t.done == 3 && t.complete == 2 && t.interrupted == 0 && t.failed == 1);
+    f = fopen(path, "a");
+    fputs("ete\t1.0\n0003\tcomplete\t1.0\n0000\tcomplete\t1.0\n", f);
+    fclose(f);
+    lce_sweep_tally_read(&t, w, NULL, NULL, 3.0);
+    ck_assert(t.done == 4 && t.complete == 3 && t.failed == 1 && t.done <= t.total);
+    lce_sweep_tally_free(&t);
+    lce_sweep_free(w);
+}
+END_TEST
+
+/* ---- the lock covers a Slurm job still in the queue (a stand-in squeue) ----------------- */
+
+START_TEST(live_slurm_job_blocks_a_second_sweep)
+{
+    char spec[PATH_MAX + 32], dir[PATH_MAX + 32], e[8192], path[PATH_MAX + 64], fake[PATH_MAX + 32];
+    snprintf(spec, sizeof spec, "%s/l.sweep", tmp);
+    snprintf(dir, sizeof dir, "%s/lj", tmp);
+    snprintf(fake, sizeof fake, "%s/fakebin", tmp);
+    write_file(spec, "scene = oscill\nt_end = 0.05\nJ = 1e4, 2e4\n");
+    ck_assert_int_eq(mkdir(fake, 0755), 0);
+    /* job 77 runs, job 78 has ended long ago (the controller no longer knows it) */
+    snprintf(path, sizeof path, "%s/squeue", fake);
+    write_file(path, "#!/bin/sh\n"
+                     "case \"$*\" in *' 77 '*) echo 'RUNNING|None'; echo 'PENDING|Resources';;\n"
+                     "*' 78 '*) echo 'slurm_load_jobs error: Invalid job id specified' >&2; exit 1;;\n"
+                     "esac\n");
+    ck_assert_int_eq(chmod(path, 0755), 0);
+    const char *args[] = {"sweep", spec, "--out", dir, "--engine", "serial", NULL};
+    /* a folder that once submitted job 78 (ended): dropped from jobids, the sweep runs */
+    char sl[PATH_MAX + 64];
+    snprintf(sl, sizeof sl, "%s/slurm", dir);
+    ck_assert_int_eq(mkdir(dir, 0755), 0);
+    ck_assert_msg(lcebeam(args, e, sizeof e) == 0, "%s", e); /* makes the folder */
+    ck_assert_int_eq(mkdir(sl, 0755), 0);
+    snprintf(path, sizeof path, "%s/slurm/jobids", dir);
+    write_file(path, "78\t/x/list-1.txt\n77\t/x/list-2.txt\n");
+    const char *old_path = getenv("PATH");
+    char saved[8192], newp[8192 + 2 * PATH_MAX];
+    snprintf(saved, sizeof saved, "%s", old_path ? old_path : "/usr/bin:/bin");
+    snprintf(newp, sizeof newp, "%s:%s", fake, saved);
+    setenv("PATH", newp, 1);
+    /* job 77 still in the queue: refused, nothing run, job 77 named with its state */
+    snprintf(path, sizeof path, "%s/points/0000/summary.tsv", dir);
+    struct stat s0, s1;
+    ck_assert_int_eq(stat(path, &s0), 0);
+    int st = lcebeam(args, e, sizeof e);
+    ck_assert_msg(st == 1, "exit %d: %s", st, e);
+    ck_assert_msg(strstr(e, "Slurm job 77 of this sweep is still in the queue (1 running, 1 pending (Resources)); "
+                            "nothing run or submitted"), "%s", e);
+    ck_assert_msg(strstr(e, "--attach") && strstr(e, "scancel 77"), "%s", e);
+    ck_assert_int_eq(stat(path, &s1), 0);
+    ck_assert(s0.st_mtim.tv_nsec == s1.st_mtim.tv_nsec && s0.st_mtim.tv_sec == s1.st_mtim.tv_sec);
+    snprintf(path, sizeof path, "%s/slurm/jobids", dir);
+    size_t n;
+    char *ids = read_all(path, &n);
+    ck_assert_str_eq(ids, "77\t/x/list-2.txt\n"); /* 78 forgotten, 77 kept */
+    free(ids);
+    /* no squeue to ask: refused as well, saying why */
+    setenv("PATH", "/nonexistent", 1);
+    const char *sargs[] = {"sweep", spec, "--out", dir, "--engine", "serial", NULL};
+    st = lcebeam(sargs, e, sizeof e);
+    ck_assert_msg(st == 1 && strstr(e, "Slurm job 77 was submitted from this folder and squeue is not in PATH"), "%d %s",
+                  st, e);
+    setenv("PATH", saved, 1);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("sweep");
@@ -331,6 +648,11 @@ int main(void)
     tcase_set_timeout(tb, 120);
     tcase_add_test(tb, serial_resume_and_failure);
     tcase_add_test(tb, sigterm_interrupts_a_point);
+    tcase_add_test(tb, interrupted_point_continues_bit_identical);
+    tcase_add_test(tb, bytes_a_point_at_the_defaults);
+    tcase_add_test(tb, slurm_tasks_balanced);
+    tcase_add_test(tb, progress_counts_each_point_once);
+    tcase_add_test(tb, live_slurm_job_blocks_a_second_sweep);
     suite_add_tcase(s, tb);
     return check_run(s);
 }
