@@ -382,7 +382,7 @@ static int slurm_script(const lce_sweep *w, const char *list, long n, long tasks
     fprintf(f, "#!/bin/sh\n"
                "# lcebeam sweep: %ld points in %ld array tasks (list %s; task K runs\n"
                "# entries K n/%ld .. (K+1) n/%ld - 1).  Partition, account and time limit:\n"
-               "# `lcebeam sweep --slurm-opt` (the #SBATCH lines below the first five), or\n"
+               "# `lcebeam sweep --slurm-opt` (the #SBATCH lines after the first six), or\n"
                "# SBATCH_PARTITION, SBATCH_ACCOUNT, SBATCH_TIMELIMIT.  A task ended by SIGTERM\n"
                "# (time limit, scancel) records its running point as interrupted; the next\n"
                "# `lcebeam sweep` over the folder continues it from its checkpoint.\n"

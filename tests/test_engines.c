@@ -142,7 +142,7 @@ static void same(const char *a, const char *b)
 /* ---- interrupted points: whole rows, a partial summary, rerun on resume ------------------ */
 
 static const char SPEC_LONG[] = "# points long enough to be interrupted\n"
-                                "scene = oscill\nt_end = 3\ndt_shape = 0\nJ = 5e3, 1e4, 2e4, 4e4\n";
+                                "scene = oscill\nkeep = history\nt_end = 3\ndt_shape = 0\nJ = 5e3, 1e4, 2e4, 4e4\n";
 
 static char *point_file(const char *name, int id, const char *file)
 {
@@ -269,41 +269,103 @@ START_TEST(parallel_sigterm_then_resume)
 }
 END_TEST
 
-/* Cancel the Slurm job while its task runs: the running point is interrupted with whole
- * rows and a partial summary, the others of the task never ran; a resume completes all. */
-static void slurm_cancel_then_resume(void)
+/* Lines of squeue for job `job` (0: it has left the queue). */
+static int queued(const char *job)
 {
-    char e[16384], cmd[4 * PATH_MAX], job[64] = "";
+    char cmd[256], line[256];
+    snprintf(cmd, sizeof cmd, "squeue -h -r -j %s 2>/dev/null", job);
+    FILE *q = popen(cmd, "r");
+    int n = 0;
+    while (q && fgets(line, sizeof line, q)) n++;
+    if (q) pclose(q);
+    return n;
+}
+
+static int count_lines(const char *path, const char *needle)
+{
+    size_t n;
+    char *t = read_all(path, &n);
+    int k = 0;
+    for (char *c = t; c && (c = strstr(c, needle)); c++) k++;
+    free(t);
+    return k;
+}
+
+/* A second sweep over a folder whose Slurm job still runs submits nothing and runs
+ * nothing, naming the job; --attach follows the job to its end. */
+static void slurm_live_job_then_attach(void)
+{
+    char e[16384], job[64] = "", path[PATH_MAX + 64];
     const char *slu[] = {"--engine", "slurm", "--batch", "4", NULL};
-    ck_assert_msg(sweep_spec("scan", SPEC_LONG, slu, e, sizeof e) == 0, "%s", e);
+    ck_assert_msg(sweep_spec("slive", SPEC_LONG, slu, e, sizeof e) == 0, "%s", e);
     const char *j = strstr(e, "submitted job ");
     ck_assert_msg(j && sscanf(j, "submitted job %63[0-9]", job) == 1, "%s", e);
+    ck_assert_msg(wait_running("slive", 4, 100, 120.0) >= 0, "the job ran no point");
+    int st = sweep_spec("slive", SPEC_LONG, slu, e, sizeof e);
+    fprintf(stderr, "%s", e);
+    char want[256];
+    snprintf(want, sizeof want, "Slurm job %s of this sweep is still in the queue (", job);
+    ck_assert_msg(st == 1 && strstr(e, want) && strstr(e, "nothing run or submitted"), "exit %d: %s", st, e);
+    const char *ser[] = {"--engine", "serial", NULL};
+    ck_assert_msg(sweep_spec("slive", SPEC_LONG, ser, e, sizeof e) == 1 && strstr(e, want), "%s", e);
+    /* nothing submitted: one list, one job */
+    snprintf(path, sizeof path, "%s/slive/slurm", tmp);
+    ck_assert(exists(path, "list-1.txt") && !exists(path, "list-2.txt"));
+    snprintf(path, sizeof path, "%s/slive/slurm/jobids", tmp);
+    ck_assert_int_eq(count_lines(path, "\n"), 1);
+    const char *att[] = {"--engine", "slurm", "--attach", NULL};
+    st = sweep_spec("slive", SPEC_LONG, att, e, sizeof e);
+    fprintf(stderr, "%s", e);
+    snprintf(want, sizeof want, "attached to Slurm job %s", job);
+    ck_assert_msg(st == 0 && strstr(e, want), "exit %d: %s", st, e);
+    int c[4];
+    statuses("slive", c);
+    ck_assert_int_eq(c[0], 4);
+    /* every point once: progress.log has four lines, none failed */
+    snprintf(path, sizeof path, "%s/slive/progress.log", tmp);
+    ck_assert_int_eq(count_lines(path, "\tcomplete\t"), 4);
+    ck_assert_int_eq(count_lines(path, "\n"), 4);
+    ck_assert_int_eq(queued(job), 0);
+}
+
+/* Ctrl-C on a sweep that follows its Slurm job (--wait): the job id was printed before any
+ * point completed; the sweep cancels the job and says so, nothing of it stays queued; the
+ * running point is interrupted with whole rows and a partial summary, the others of the
+ * task never ran; a resume continues the interrupted point from its checkpoint. */
+static void slurm_ctrl_c_cancels_then_resume(void)
+{
+    char e[16384], job[64] = "", path[PATH_MAX + 64], pe[PATH_MAX + 32];
+    const char *slu[] = {"--engine", "slurm", "--batch", "4", "--wait", NULL};
+    pid_t pid = sweep_start("scan", SPEC_LONG, slu);
+    snprintf(pe, sizeof pe, "%s/scan.err", tmp);
+    snprintf(path, sizeof path, "%s/scan/progress.log", tmp);
+    for (double waited = 0; waited < 60 && !job[0]; waited += 0.01) {
+        size_t n;
+        char *t = read_all(pe, &n);
+        const char *j = t ? strstr(t, "submitted job ") : NULL;
+        if (j && sscanf(j, "submitted job %63[0-9]", job) == 1)
+            ck_assert_msg(count_lines(path, "\tcomplete\t") == 0, "a point completed before the job id was printed");
+        free(t);
+        struct timespec ts = {0, 10000000L};
+        if (!job[0]) nanosleep(&ts, NULL);
+    }
+    ck_assert_msg(job[0], "no job id printed");
     int id = wait_running("scan", 4, 100, 120.0);
     ck_assert_msg(id == 0, "the task did not start its first point (%d)", id);
-    snprintf(cmd, sizeof cmd, "scancel %s", job);
-    ck_assert_int_eq(system(cmd), 0);
-    /* until the job has left the queue */
-    int gone = 0;
-    for (double waited = 0; waited < 120 && !gone; waited += 0.1) {
-        snprintf(cmd, sizeof cmd, "squeue -h -j %s 2>/dev/null", job);
-        FILE *q = popen(cmd, "r");
-        char line[256];
-        gone = q && !fgets(line, sizeof line, q);
-        if (q) pclose(q);
-        struct timespec ts = {0, 100000000L};
-        if (!gone) nanosleep(&ts, NULL);
-    }
-    ck_assert_msg(gone, "job %s still in the queue", job);
-    char dir[PATH_MAX + 32];
-    snprintf(dir, sizeof dir, "%s/scan", tmp);
-    char pe[PATH_MAX + 32], po[PATH_MAX + 32];
-    snprintf(pe, sizeof pe, "%s/scan.collect.err", tmp);
-    snprintf(po, sizeof po, "%s/scan.collect.out", tmp);
-    const char *cargs[] = {"collect", dir, NULL};
-    ck_assert_int_eq(bin_wait(bin_spawn(bin, root, cargs, po, pe)), 3);
+    ck_assert_int_eq(kill(pid, SIGINT), 0);
+    int st = bin_wait(pid);
+    err_of("scan", e, sizeof e);
+    fprintf(stderr, "%s", e);
+    ck_assert_msg(st == 130, "exit %d: %s", st, e);
+    char want[128];
+    snprintf(want, sizeof want, "cancelling job %s (scancel)", job);
+    ck_assert_msg(strstr(e, want), "%s", e);
+    snprintf(want, sizeof want, "job %s cancelled: nothing of this sweep is left in the queue", job);
+    ck_assert_msg(strstr(e, want), "%s", e);
+    ck_assert_int_eq(queued(job), 0);
     int c[4];
     statuses("scan", c);
-    fprintf(stderr, "slurm after scancel %s: %d complete, %d interrupted, %d pending, %d other\n", job, c[0], c[1],
+    fprintf(stderr, "slurm after Ctrl-C, job %s: %d complete, %d interrupted, %d pending, %d other\n", job, c[0], c[1],
             c[2], c[3]);
     ck_assert_int_eq(c[1], 1);
     ck_assert_int_eq(c[2], 3);
@@ -313,6 +375,9 @@ static void slurm_cancel_then_resume(void)
     statuses("scan", c);
     ck_assert_int_eq(c[0], 4);
     ck_assert_int_eq(whole_rows("scan", 0, "history.tsv"), 3001);
+    char *rec = point_file("scan", 0, "point.tsv");
+    ck_assert_msg(rec && strstr(rec, "\ncontinued\t1\n"), "the interrupted point was not continued: %s", rec);
+    free(rec);
 }
 
 START_TEST(serial_parallel_slurm_agree)
@@ -356,7 +421,8 @@ START_TEST(serial_parallel_slurm_agree)
     ck_assert_msg(sweep("nosubmit", nos, e, sizeof e) == 0, "%s", e);
     snprintf(path, sizeof path, "%s/nosubmit", tmp);
     ck_assert(exists(path, "sweep.sbatch") && !exists(path, "points/0000/summary.tsv"));
-    slurm_cancel_then_resume();
+    slurm_live_job_then_attach();
+    slurm_ctrl_c_cancels_then_resume();
     unsetenv("SLURM_CONF");
 }
 END_TEST
