@@ -44,7 +44,7 @@ CASE    ?= bend
 ARGS    ?=
 VERSION := $(shell cat VERSION)
 
-.PHONY: all deps deps-plots deps-sweep deps-bench run test asan bench bench-variants bench-scipy plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
+.PHONY: all deps deps-plots deps-sweep deps-bench run test asan bench bench-variants bench-scipy plots plot docs dist fuzz clean regress-full regress-update mutants tests slurm-local slurm-local-stop FORCE
 all: $(BIN)
 
 # Install what a fresh Debian lacks: .ci/deps.sh asks dpkg-query for each package and,
@@ -63,6 +63,18 @@ deps-bench:
 # Slurm (tests/slurm-cluster.sh starts and stops it).
 deps-sweep:
 	@./.ci/deps.sh parallel slurm-wlm munge
+
+# A single-node Slurm on this machine to try `sweep --engine slurm` (root; the same
+# cluster test_engines starts: docs/sweep.md).  Everything lives in SLURM_DIR.
+SLURM_DIR ?= /tmp/lcebeam-slurm
+slurm-local: | deps-sweep
+	@mkdir -p $(SLURM_DIR) && tests/slurm-cluster.sh start $(SLURM_DIR) >/dev/null && \
+	  echo "slurm-local: a one-node Slurm is up (partition test, $$(nproc) CPUs); in each shell that uses it:" && \
+	  echo "  export SLURM_CONF=$(SLURM_DIR)/slurm.conf" && \
+	  echo "slurm-local: stop it with: make slurm-local-stop (tests/slurm-cluster.sh stop $(SLURM_DIR))"
+
+slurm-local-stop:
+	@tests/slurm-cluster.sh stop $(SLURM_DIR) && echo "slurm-local: stopped ($(SLURM_DIR) kept: its logs)"
 
 $(BUILD)/obj/%.o: src/%.c $(wildcard include/*.h src/*.h) | deps
 	@mkdir -p $(@D)

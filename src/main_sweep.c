@@ -121,7 +121,7 @@ static int slurm_opt_ok(const char *o)
     }
     size_t n = strcspn(o, "=");
     for (size_t k = 0; k < sizeof OWN / sizeof *OWN; k++)
-        if (strlen(OWN[k]) == n && !strncmp(o, OWN[k], n)) {
+        if ((strlen(OWN[k]) == n && !strncmp(o, OWN[k], n)) || (OWN[k][1] != '-' && !strncmp(o, OWN[k], 2))) {
             msg("--slurm-opt: '%s': the sweep's script sets %s itself", o, OWN[k]);
             return 2;
         }

@@ -7,6 +7,15 @@
 #                                      plugin: proctrack/linuxproc, task/none, so that it
 #                                      runs in a container or chroot); prints the line
 #                                      SLURM_CONF=DIR/slurm.conf once the node is idle
+#                                      (at once if DIR's cluster already runs)
+# `make slurm-local` starts one in SLURM_DIR (default /tmp/lcebeam-slurm) for trying it.
+#
+# Why not cgroups: proctrack/cgroup and task/cgroup need a cgroup hierarchy slurmd may
+# write, with the controllers delegated to it; a VM or container without systemd's
+# delegation has none, the plugin's init() fails ("proctrack/cgroup: Plugin init()
+# callback failed") and the node is drained.  proctrack/linuxproc follows a job's
+# processes by their parent pids (a process that daemonizes would escape it: lcebeam's
+# do not), task/none binds no CPUs; ReturnToService=2 lets the node come back by itself.
 #   tests/slurm-cluster.sh stop DIR    stops the three daemons by their pid files
 #
 # Everything (key, socket, state, spool, logs, pids) lives in DIR; nothing in /etc or /var.
@@ -27,6 +36,9 @@ stop() {
 
 if [ "$cmd" = stop ]; then stop; exit 0; fi
 [ "$cmd" = start ] || { echo "usage: $0 start|stop DIR" >&2; exit 2; }
+if [ -s "$d/slurmctld.pid" ] && kill -0 "$(cat "$d/slurmctld.pid")" 2>/dev/null; then
+  echo "slurm-cluster: already running in $d" >&2; echo "SLURM_CONF=$d/slurm.conf"; exit 0
+fi
 [ "$(id -u)" = 0 ] || { echo "slurm-cluster: needs root (slurmd runs jobs as their user)" >&2; exit 3; }
 for p in munged mungekey slurmctld slurmd sbatch sinfo; do
   command -v $p >/dev/null 2>&1 || [ -x /usr/sbin/$p ] || { echo "slurm-cluster: $p missing (Debian packages slurm-wlm munge)" >&2; exit 3; }
@@ -65,7 +77,7 @@ SchedulerType=sched/builtin
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
-NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
+NodeName=localhost NodeAddr=127.0.0.1 CPUs=$(nproc 2>/dev/null || echo 1) State=UNKNOWN
 PartitionName=test Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$d/slurm.conf"

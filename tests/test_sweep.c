@@ -262,6 +262,12 @@ START_TEST(serial_resume_and_failure)
     st = lcebeam(args, e, sizeof e);
     ck_assert_int_eq(st, 3);
     ck_assert_msg(strstr(e, "4 points, 2 to run"), "%s", e);
+    /* a failed point starts again from t = 0, not from the state it failed at */
+    snprintf(path, sizeof path, "%s/points/0002/point.tsv", dir);
+    t = read_all(path, &n);
+    ck_assert_msg(t && strstr(t, "\nstatus\tfailed\n") && strstr(t, "\ncontinued\t0\n"), "%s", t);
+    free(t);
+    snprintf(path, sizeof path, "%s/points/0000/summary.tsv", dir);
     stat(path, &s1);
     ck_assert(s0.st_mtim.tv_sec == s1.st_mtim.tv_sec && s0.st_mtim.tv_nsec == s1.st_mtim.tv_nsec);
     /* collect alone gives the same table */
