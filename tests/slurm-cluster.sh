@@ -24,6 +24,12 @@ cmd=${1:-}; d=${2:-}
 [ -n "$cmd" ] && [ -n "$d" ] || { echo "usage: $0 start|stop DIR" >&2; exit 2; }
 
 stop() {
+  # the jobs first: a batch step (slurmstepd) outlives a stopped slurmd
+  if [ -s "$d/slurmctld.pid" ] && kill -0 "$(cat "$d/slurmctld.pid")" 2>/dev/null; then
+    SLURM_CONF="$d/slurm.conf" scancel --full --partition=test 2>/dev/null
+    i=0; while [ -n "$(SLURM_CONF="$d/slurm.conf" squeue -h 2>/dev/null)" ] && [ $i -lt 100 ]; do
+      sleep 0.1; i=$((i + 1)); done
+  fi
   for p in slurmd slurmctld munged; do
     [ -s "$d/$p.pid" ] || continue
     pid=$(cat "$d/$p.pid")

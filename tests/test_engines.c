@@ -3,7 +3,10 @@
  * --engine serial, --engine parallel --jobs 2 (GNU parallel) and --engine slurm --wait
  * on a real single-node Slurm that tests/slurm-cluster.sh starts here (root, Debian
  * packages slurm-wlm and munge; `make test` installs them) and stops by pid afterwards.
- * Under CI (CI set) a Slurm that cannot start is a failure, not a skip. */
+ * On that Slurm also: a second sweep while the job runs submits and runs nothing,
+ * --attach follows the job, the job id comes before any point completes, Ctrl-C cancels
+ * the job and leaves none of it queued, and the interrupted point continues from its
+ * checkpoint.  Under CI (CI set) a Slurm that cannot start is a failure, not a skip. */
 #include <check.h>
 #include <limits.h>
 #include <signal.h>
@@ -21,16 +24,35 @@ static int cluster_up = 0;
 static char cluster[PATH_MAX + 32];
 
 static void setup(void) { bin_setup(bin, root, tmp, "engines"); }
-static void teardown(void)
+static void teardown(void) { bin_teardown(tmp); }
+
+/* The test Slurm, once for the tcase that uses it, in Check's parent process (an unchecked
+ * fixture): its teardown runs even when a check fails, which ends the test's own process
+ * without its teardown, so the daemons are always stopped (by their pids). */
+static int cluster_status = -1;   /* exit status of slurm-cluster.sh start */
+static char croot[PATH_MAX];
+
+static void cluster_setup(void)
 {
-    if (cluster_up) {
-        char cmd[4 * PATH_MAX];
-        snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' stop '%s'", root, cluster);
-        if (system(cmd) != 0) fprintf(stderr, "slurm-cluster stop failed\n");
-        bin_teardown(cluster);
-        cluster_up = 0;
-    }
-    bin_teardown(tmp);
+    if (!getcwd(croot, sizeof croot)) return;
+    /* its folder straight in /tmp: munged wants every folder above its socket
+     * searchable by all */
+    snprintf(cluster, sizeof cluster, "/tmp/lce_slurm.XXXXXX");
+    if (!mkdtemp(cluster)) return;
+    char cmd[4 * PATH_MAX];
+    snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' start '%s' > '%s/started'", croot, cluster, cluster);
+    cluster_status = system(cmd);
+    cluster_up = 1; /* stop whatever started */
+}
+
+static void cluster_teardown(void)
+{
+    if (!cluster_up) return;
+    char cmd[4 * PATH_MAX];
+    snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' stop '%s'", croot, cluster);
+    if (system(cmd) != 0) fprintf(stderr, "slurm-cluster stop failed\n");
+    bin_teardown(cluster);
+    cluster_up = 0;
 }
 
 static const char SPEC[] = "# 6 short oscill runs: an intensity axis and a damping axis\n"
@@ -380,7 +402,7 @@ static void slurm_ctrl_c_cancels_then_resume(void)
     free(rec);
 }
 
-START_TEST(serial_parallel_slurm_agree)
+START_TEST(serial_parallel_agree)
 {
     char e[16384];
     const char *ser[] = {"--engine", "serial", NULL};
@@ -391,16 +413,16 @@ START_TEST(serial_parallel_slurm_agree)
     char path[PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/parallel", tmp);
     ck_assert(exists(path, "parallel.joblog"));
+}
+END_TEST
 
-    /* Slurm: a cluster of our own, 3 array tasks of 2 points.  Its folder straight in
-     * /tmp: munged wants every folder above its socket searchable by all. */
-    snprintf(cluster, sizeof cluster, "/tmp/lce_slurm.XXXXXX");
-    ck_assert_ptr_nonnull(mkdtemp(cluster));
-    char cmd[4 * PATH_MAX];
-    snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' start '%s' > '%s/started'", root, cluster, cluster);
-    int st = system(cmd);
-    cluster_up = 1; /* stop whatever started */
-    if (st != 0) {
+START_TEST(slurm_agrees_and_is_safe)
+{
+    /* Slurm: 3 array tasks of 2 points, the same table as serial */
+    char e[16384], path[PATH_MAX + 64];
+    const char *ser[] = {"--engine", "serial", NULL};
+    ck_assert_msg(sweep("serial", ser, e, sizeof e) == 0, "%s", e);
+    if (cluster_status != 0) {
         ck_assert_msg(!getenv("CI"), "CI: the test Slurm did not start (see %s/*.log)", cluster);
         fprintf(stderr, "engines: Slurm part SKIPPED (needs root and slurm-wlm, munge)\n");
         return;
@@ -409,7 +431,7 @@ START_TEST(serial_parallel_slurm_agree)
     snprintf(conf, sizeof conf, "%s/slurm.conf", cluster);
     setenv("SLURM_CONF", conf, 1);
     const char *slu[] = {"--engine", "slurm", "--batch", "2", "--wait", NULL};
-    st = sweep("slurm", slu, e, sizeof e);
+    int st = sweep("slurm", slu, e, sizeof e);
     fprintf(stderr, "%s", e);
     ck_assert_msg(st == 0, "%s", e);
     ck_assert_msg(strstr(e, "(3 tasks of 2 points)"), "%s", e);
@@ -453,9 +475,15 @@ int main(void)
     TCase *tc = tcase_create("engines");
     tcase_add_checked_fixture(tc, setup, teardown);
     tcase_set_timeout(tc, 300);
-    tcase_add_test(tc, serial_parallel_slurm_agree);
+    tcase_add_test(tc, serial_parallel_agree);
     tcase_add_test(tc, missing_programs_named);
     tcase_add_test(tc, parallel_sigterm_then_resume);
     suite_add_tcase(s, tc);
+    TCase *ts = tcase_create("slurm");
+    tcase_add_unchecked_fixture(ts, cluster_setup, cluster_teardown);
+    tcase_add_checked_fixture(ts, setup, teardown);
+    tcase_set_timeout(ts, 300);
+    tcase_add_test(ts, slurm_agrees_and_is_safe);
+    suite_add_tcase(s, ts);
     return check_run(s);
 }
