@@ -21,15 +21,18 @@
  * A sweep folder DIR:
  *     sweep.spec          the canonical spec (scene = NAME.scene, the copy beside it)
  *     NAME.scene          the scene file as it was when the sweep was made
- *     points/ID/          one normal run per point (history.tsv, summary.tsv, ...),
- *                         plus command (the exact command line that made it), run.log
- *                         (its stderr) and point.tsv (exit, status, start_unix_s,
- *                         wall_s, cpu_s, host)
+ *     points/ID/          one normal run per point (summary.tsv, and of the rest what
+ *                         `keep` asks), plus command (the exact command line that made
+ *                         it), run.log (its stderr) and point.tsv (exit, status,
+ *                         start_unix_s, wall_s, cpu_s, host, continued)
  *     progress.log        one line per finished point (for progress reports only)
+ *     slurm/              the Slurm engine's lists, task logs, and jobids (the jobs
+ *                         submitted from DIR not yet seen gone: lce_sweep_live_job)
  *     sweep.tsv           one row per point (lce_sweep_collect)
  * ID is the point index, zero-padded to the width of the largest.  A point is complete
  * when its summary.tsv says `status complete`; anything else is rerun by the next sweep
- * over the same folder.  The folder refuses a different spec or scene.
+ * over the same folder (an interrupted point continues from its checkpoint).  The folder
+ * refuses a different spec or scene.
  *
  * Every engine runs each point as the same process, `lcebeam run DIR/NAME.scene --set
  * k=v ... --out DIR/points/ID` (through lce_sweep_run_point), so results do not depend

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "lce_alloc.h"
@@ -284,11 +285,23 @@ static int sweep_live_job(const sweep_args *a, const lce_sweep *w)
             w->dir, job, state, a->spec, job);
         return 1;
     }
-    /* the job's points that are not complete yet: those it has still to report */
+    /* the job's points still to report: not complete, and without a record written
+     * since the job was submitted (its list file's time; a point's record is removed
+     * when it starts and written when it ends) */
     FILE *f = fopen(list, "r");
     long *idx = lce_calloc((size_t)w->n, sizeof *idx), n = 0, i;
-    while (f && idx && n < w->n && fscanf(f, "%ld", &i) == 1)
-        if (i >= 0 && i < w->n && !lce_sweep_point_complete(w, i)) idx[n++] = i;
+    char rec[4200], id[32];
+    struct stat ls, rs;
+    int have_ls = f && fstat(fileno(f), &ls) == 0;
+    while (f && idx && n < w->n && fscanf(f, "%ld", &i) == 1) {
+        if (i < 0 || i >= w->n || lce_sweep_point_complete(w, i)) continue;
+        lce_sweep_id(w, i, id, sizeof id);
+        snprintf(rec, sizeof rec, "%s/points/%s/point.tsv", w->dir, id);
+        int since = have_ls && stat(rec, &rs) == 0 &&
+                    (rs.st_mtim.tv_sec > ls.st_mtim.tv_sec ||
+                     (rs.st_mtim.tv_sec == ls.st_mtim.tv_sec && rs.st_mtim.tv_nsec >= ls.st_mtim.tv_nsec));
+        if (!since) idx[n++] = i;
+    }
     if (f) fclose(f);
     lce_sweep_tally t;
     if (!idx || lce_sweep_tally_init(&t, w, idx, n) != LCE_OK) { lce_free(idx); msg("sweep: out of memory"); return 1; }

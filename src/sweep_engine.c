@@ -589,7 +589,7 @@ int lce_sweep_live_job(const lce_sweep *w, const char *squeue, char *job, size_t
 int lce_sweep_follow(const lce_sweep *w, const lce_sweep_slurm_opts *o, const char *job, lce_sweep_tally *t,
                      int cancel, volatile sig_atomic_t *stop, lce_sweep_progress_fn fn, void *ctx)
 {
-    char st[512], prev[512] = "", note[1200];
+    char st[512], prev[512] = "", note[5200];
     double t0 = now(), last_q = -1e9, t_cancel = -1.0;
     for (;;) {
         lce_sweep_tally_read(t, w, fn, ctx, now() - t0);
@@ -629,6 +629,11 @@ int lce_sweep_follow(const lce_sweep *w, const lce_sweep_slurm_opts *o, const ch
     }
     lce_sweep_tally_read(t, w, fn, ctx, now() - t0);
     forget_job(w, job);
+    if (t_cancel < 0 && t->done < t->total && fn) { /* a task that failed before its points could */
+        snprintf(note, sizeof note, "job %s has left the queue with %ld of its %ld points not run; its tasks' "
+                 "logs: %s/slurm/task-%s_*.log", job, t->total - t->done, t->total, w->dir, job);
+        fn(ctx, t, note, now() - t0);
+    }
     if (t_cancel >= 0) {
         snprintf(note, sizeof note, "job %s cancelled: nothing of this sweep is left in the queue", job);
         if (fn) fn(ctx, t, note, now() - t0);
