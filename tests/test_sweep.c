@@ -229,6 +229,9 @@ START_TEST(serial_resume_and_failure)
     int st = lcebeam(args, e, sizeof e);
     fprintf(stderr, "%s", e);
     ck_assert_int_eq(st, 3); /* some point failed */
+    /* each failure said as it happens, before the end's summary, with the run's message */
+    const char *said = strstr(e, "lcebeam: point 0002 failed: lcebeam: bend.scene: step rejected down to dt_min");
+    ck_assert_msg(said && said < strstr(e, "4 points: 2 complete, 2 failed"), "%s", e);
     snprintf(path, sizeof path, "%s/sweep.tsv", dir);
     size_t n;
     char *t = read_all(path, &n);
