@@ -43,6 +43,7 @@ rm -f "$DIR/envelope_small.tsv" "$DIR/envelope_large.tsv"
 printf "# J\ttip_angle0\tA_final_m\tgrowth_end_per_s\tsigma_per_s\tp_fit\tc_fit\tA_star_m\n" > "$DIR/bifurcation.tsv"
 for d in "$DIR"/points/*/; do
   [ -f "$d/summary.tsv" ] || continue
+  [ -f "$d/history.tsv" ] || { echo "bifurcation.sh: $d has no history.tsv: the sweep's spec needs keep = history" >&2; exit 2; }
   J=$(awk -F'\t' '$1=="J" {print $2}' "$d/summary.tsv")
   a0=$(awk -F'\t' '$1=="tip_angle0" {print $2}' "$d/summary.tsv")
   point_scene "$d"

@@ -374,8 +374,8 @@ static pid_t spawn(char *const *argv, int fd)
 
 /* Run argv for point i with its output into run.log (appended when `append`) and wait,
  * forwarding *stop as one SIGTERM (lce_sweep_run_point).  The wait status into *st,
- * whether a stop was seen into *stopped; LCE_OK, or LCE_EIO (*started 0 when nothing
- * ran). */
+ * whether a stop was seen into *stopped, whether SIGTERM was forwarded into *sent_out;
+ * LCE_OK, LCE_EINTR (stopped before it started), or LCE_EIO. */
 static int run_child(const lce_sweep *w, long i, char *const *argv, int append, volatile sig_atomic_t *stop,
                      int *st, int *stopped, int *sent_out)
 {
