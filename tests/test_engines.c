@@ -435,6 +435,13 @@ START_TEST(slurm_agrees_and_is_safe)
     fprintf(stderr, "%s", e);
     ck_assert_msg(st == 0, "%s", e);
     ck_assert_msg(strstr(e, "(3 tasks of 2 points)"), "%s", e);
+    /* the job's state while it waits and runs, from squeue ("job 1: 3 pending (None)") */
+    const char *sub = strstr(e, "submitted job ");
+    char jl[96];
+    int jn = -1;
+    ck_assert(sub && sscanf(sub, "submitted job %d", &jn) == 1);
+    snprintf(jl, sizeof jl, "lcebeam: job %d: ", jn);
+    ck_assert_msg(strstr(e, jl) && (strstr(strstr(e, jl), "pending (") || strstr(strstr(e, jl), "running")), "%s", e);
     same("serial", "slurm");
     snprintf(path, sizeof path, "%s/slurm", tmp);
     ck_assert(exists(path, "sweep.sbatch"));
