@@ -571,7 +571,8 @@ int lce_sweep_live_job(const lce_sweep *w, const char *squeue, char *job, size_t
         }
         int q = job_state(squeue, j, state, slen);
         if (q < 0) {
-            snprintf(err, errlen, "%s: cannot tell whether Slurm job %s of this folder still runs: %s", w->dir, j, state);
+            snprintf(err, errlen, "%s: cannot tell whether Slurm job %s of this folder still runs (%s); if it has "
+                     "ended, remove %s", w->dir, j, state, path);
             bad = 1;
         } else if (q > 0) {
             live = 1;
