@@ -340,7 +340,14 @@ int cmd_sweep(int argc, char **argv)
     int lock;
     long holder;
     if (lce_sweep_lock(w, &lock, &holder) != LCE_OK) {
-        msg("%s: another sweep is running in this folder (pid %ld)", w->dir, holder);
+        /* a peek at the jobs it submitted (read only: the file is the holder's) */
+        char ids[4200], job[64] = "";
+        snprintf(ids, sizeof ids, "%s/slurm/jobids", w->dir);
+        FILE *f = fopen(ids, "r");
+        if (f && fscanf(f, "%63[0-9]", job) != 1) job[0] = '\0';
+        if (f) fclose(f);
+        msg("%s: another sweep is running in this folder (pid %ld)%s%s%s; nothing run or submitted", w->dir, holder,
+            job[0] ? ", with Slurm job " : "", job, job[0] ? " of this folder submitted" : "");
         lce_sweep_free(w);
         return 1;
     }
