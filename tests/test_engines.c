@@ -3,7 +3,10 @@
  * --engine serial, --engine parallel --jobs 2 (GNU parallel) and --engine slurm --wait
  * on a real single-node Slurm that tests/slurm-cluster.sh starts here (root, Debian
  * packages slurm-wlm and munge; `make test` installs them) and stops by pid afterwards.
- * Under CI (CI set) a Slurm that cannot start is a failure, not a skip. */
+ * On that Slurm also: a second sweep while the job runs submits and runs nothing,
+ * --attach follows the job, the job id comes before any point completes, Ctrl-C cancels
+ * the job and leaves none of it queued, and the interrupted point continues from its
+ * checkpoint.  Under CI (CI set) a Slurm that cannot start is a failure, not a skip. */
 #include <check.h>
 #include <limits.h>
 #include <signal.h>
@@ -21,16 +24,35 @@ static int cluster_up = 0;
 static char cluster[PATH_MAX + 32];
 
 static void setup(void) { bin_setup(bin, root, tmp, "engines"); }
-static void teardown(void)
+static void teardown(void) { bin_teardown(tmp); }
+
+/* The test Slurm, once for the tcase that uses it, in Check's parent process (an unchecked
+ * fixture): its teardown runs even when a check fails, which ends the test's own process
+ * without its teardown, so the daemons are always stopped (by their pids). */
+static int cluster_status = -1;   /* exit status of slurm-cluster.sh start */
+static char croot[PATH_MAX];
+
+static void cluster_setup(void)
 {
-    if (cluster_up) {
-        char cmd[4 * PATH_MAX];
-        snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' stop '%s'", root, cluster);
-        if (system(cmd) != 0) fprintf(stderr, "slurm-cluster stop failed\n");
-        bin_teardown(cluster);
-        cluster_up = 0;
-    }
-    bin_teardown(tmp);
+    if (!getcwd(croot, sizeof croot)) return;
+    /* its folder straight in /tmp: munged wants every folder above its socket
+     * searchable by all */
+    snprintf(cluster, sizeof cluster, "/tmp/lce_slurm.XXXXXX");
+    if (!mkdtemp(cluster)) return;
+    char cmd[4 * PATH_MAX];
+    snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' start '%s' > '%s/started'", croot, cluster, cluster);
+    cluster_status = system(cmd);
+    cluster_up = 1; /* stop whatever started */
+}
+
+static void cluster_teardown(void)
+{
+    if (!cluster_up) return;
+    char cmd[4 * PATH_MAX];
+    snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' stop '%s'", croot, cluster);
+    if (system(cmd) != 0) fprintf(stderr, "slurm-cluster stop failed\n");
+    bin_teardown(cluster);
+    cluster_up = 0;
 }
 
 static const char SPEC[] = "# 6 short oscill runs: an intensity axis and a damping axis\n"
@@ -142,7 +164,7 @@ static void same(const char *a, const char *b)
 /* ---- interrupted points: whole rows, a partial summary, rerun on resume ------------------ */
 
 static const char SPEC_LONG[] = "# points long enough to be interrupted\n"
-                                "scene = oscill\nt_end = 3\ndt_shape = 0\nJ = 5e3, 1e4, 2e4, 4e4\n";
+                                "scene = oscill\nkeep = history\nt_end = 3\ndt_shape = 0\nJ = 5e3, 1e4, 2e4, 4e4\n";
 
 static char *point_file(const char *name, int id, const char *file)
 {
@@ -269,41 +291,103 @@ START_TEST(parallel_sigterm_then_resume)
 }
 END_TEST
 
-/* Cancel the Slurm job while its task runs: the running point is interrupted with whole
- * rows and a partial summary, the others of the task never ran; a resume completes all. */
-static void slurm_cancel_then_resume(void)
+/* Lines of squeue for job `job` (0: it has left the queue). */
+static int queued(const char *job)
 {
-    char e[16384], cmd[4 * PATH_MAX], job[64] = "";
+    char cmd[256], line[256];
+    snprintf(cmd, sizeof cmd, "squeue -h -r -j %s 2>/dev/null", job);
+    FILE *q = popen(cmd, "r");
+    int n = 0;
+    while (q && fgets(line, sizeof line, q)) n++;
+    if (q) pclose(q);
+    return n;
+}
+
+static int count_lines(const char *path, const char *needle)
+{
+    size_t n;
+    char *t = read_all(path, &n);
+    int k = 0;
+    for (char *c = t; c && (c = strstr(c, needle)); c++) k++;
+    free(t);
+    return k;
+}
+
+/* A second sweep over a folder whose Slurm job still runs submits nothing and runs
+ * nothing, naming the job; --attach follows the job to its end. */
+static void slurm_live_job_then_attach(void)
+{
+    char e[16384], job[64] = "", path[PATH_MAX + 64];
     const char *slu[] = {"--engine", "slurm", "--batch", "4", NULL};
-    ck_assert_msg(sweep_spec("scan", SPEC_LONG, slu, e, sizeof e) == 0, "%s", e);
+    ck_assert_msg(sweep_spec("slive", SPEC_LONG, slu, e, sizeof e) == 0, "%s", e);
     const char *j = strstr(e, "submitted job ");
     ck_assert_msg(j && sscanf(j, "submitted job %63[0-9]", job) == 1, "%s", e);
+    ck_assert_msg(wait_running("slive", 4, 100, 120.0) >= 0, "the job ran no point");
+    int st = sweep_spec("slive", SPEC_LONG, slu, e, sizeof e);
+    fprintf(stderr, "%s", e);
+    char want[256];
+    snprintf(want, sizeof want, "Slurm job %s of this sweep is still in the queue (", job);
+    ck_assert_msg(st == 1 && strstr(e, want) && strstr(e, "nothing run or submitted"), "exit %d: %s", st, e);
+    const char *ser[] = {"--engine", "serial", NULL};
+    ck_assert_msg(sweep_spec("slive", SPEC_LONG, ser, e, sizeof e) == 1 && strstr(e, want), "%s", e);
+    /* nothing submitted: one list, one job */
+    snprintf(path, sizeof path, "%s/slive/slurm", tmp);
+    ck_assert(exists(path, "list-1.txt") && !exists(path, "list-2.txt"));
+    snprintf(path, sizeof path, "%s/slive/slurm/jobids", tmp);
+    ck_assert_int_eq(count_lines(path, "\n"), 1);
+    const char *att[] = {"--engine", "slurm", "--attach", NULL};
+    st = sweep_spec("slive", SPEC_LONG, att, e, sizeof e);
+    fprintf(stderr, "%s", e);
+    snprintf(want, sizeof want, "attached to Slurm job %s", job);
+    ck_assert_msg(st == 0 && strstr(e, want), "exit %d: %s", st, e);
+    int c[4];
+    statuses("slive", c);
+    ck_assert_int_eq(c[0], 4);
+    /* every point once: progress.log has four lines, none failed */
+    snprintf(path, sizeof path, "%s/slive/progress.log", tmp);
+    ck_assert_int_eq(count_lines(path, "\tcomplete\t"), 4);
+    ck_assert_int_eq(count_lines(path, "\n"), 4);
+    ck_assert_int_eq(queued(job), 0);
+}
+
+/* Ctrl-C on a sweep that follows its Slurm job (--wait): the job id was printed before any
+ * point completed; the sweep cancels the job and says so, nothing of it stays queued; the
+ * running point is interrupted with whole rows and a partial summary, the others of the
+ * task never ran; a resume continues the interrupted point from its checkpoint. */
+static void slurm_ctrl_c_cancels_then_resume(void)
+{
+    char e[16384], job[64] = "", path[PATH_MAX + 64], pe[PATH_MAX + 32];
+    const char *slu[] = {"--engine", "slurm", "--batch", "4", "--wait", NULL};
+    pid_t pid = sweep_start("scan", SPEC_LONG, slu);
+    snprintf(pe, sizeof pe, "%s/scan.err", tmp);
+    snprintf(path, sizeof path, "%s/scan/progress.log", tmp);
+    for (double waited = 0; waited < 60 && !job[0]; waited += 0.01) {
+        size_t n;
+        char *t = read_all(pe, &n);
+        const char *j = t ? strstr(t, "submitted job ") : NULL;
+        if (j && sscanf(j, "submitted job %63[0-9]", job) == 1)
+            ck_assert_msg(count_lines(path, "\tcomplete\t") == 0, "a point completed before the job id was printed");
+        free(t);
+        struct timespec ts = {0, 10000000L};
+        if (!job[0]) nanosleep(&ts, NULL);
+    }
+    ck_assert_msg(job[0], "no job id printed");
     int id = wait_running("scan", 4, 100, 120.0);
     ck_assert_msg(id == 0, "the task did not start its first point (%d)", id);
-    snprintf(cmd, sizeof cmd, "scancel %s", job);
-    ck_assert_int_eq(system(cmd), 0);
-    /* until the job has left the queue */
-    int gone = 0;
-    for (double waited = 0; waited < 120 && !gone; waited += 0.1) {
-        snprintf(cmd, sizeof cmd, "squeue -h -j %s 2>/dev/null", job);
-        FILE *q = popen(cmd, "r");
-        char line[256];
-        gone = q && !fgets(line, sizeof line, q);
-        if (q) pclose(q);
-        struct timespec ts = {0, 100000000L};
-        if (!gone) nanosleep(&ts, NULL);
-    }
-    ck_assert_msg(gone, "job %s still in the queue", job);
-    char dir[PATH_MAX + 32];
-    snprintf(dir, sizeof dir, "%s/scan", tmp);
-    char pe[PATH_MAX + 32], po[PATH_MAX + 32];
-    snprintf(pe, sizeof pe, "%s/scan.collect.err", tmp);
-    snprintf(po, sizeof po, "%s/scan.collect.out", tmp);
-    const char *cargs[] = {"collect", dir, NULL};
-    ck_assert_int_eq(bin_wait(bin_spawn(bin, root, cargs, po, pe)), 3);
+    ck_assert_int_eq(kill(pid, SIGINT), 0);
+    int st = bin_wait(pid);
+    err_of("scan", e, sizeof e);
+    fprintf(stderr, "%s", e);
+    ck_assert_msg(st == 130, "exit %d: %s", st, e);
+    char want[128];
+    snprintf(want, sizeof want, "cancelling job %s (scancel)", job);
+    ck_assert_msg(strstr(e, want), "%s", e);
+    snprintf(want, sizeof want, "job %s cancelled: nothing of this sweep is left in the queue", job);
+    ck_assert_msg(strstr(e, want), "%s", e);
+    ck_assert_int_eq(queued(job), 0);
     int c[4];
     statuses("scan", c);
-    fprintf(stderr, "slurm after scancel %s: %d complete, %d interrupted, %d pending, %d other\n", job, c[0], c[1],
+    fprintf(stderr, "slurm after Ctrl-C, job %s: %d complete, %d interrupted, %d pending, %d other\n", job, c[0], c[1],
             c[2], c[3]);
     ck_assert_int_eq(c[1], 1);
     ck_assert_int_eq(c[2], 3);
@@ -313,9 +397,12 @@ static void slurm_cancel_then_resume(void)
     statuses("scan", c);
     ck_assert_int_eq(c[0], 4);
     ck_assert_int_eq(whole_rows("scan", 0, "history.tsv"), 3001);
+    char *rec = point_file("scan", 0, "point.tsv");
+    ck_assert_msg(rec && strstr(rec, "\ncontinued\t1\n"), "the interrupted point was not continued: %s", rec);
+    free(rec);
 }
 
-START_TEST(serial_parallel_slurm_agree)
+START_TEST(serial_parallel_agree)
 {
     char e[16384];
     const char *ser[] = {"--engine", "serial", NULL};
@@ -326,16 +413,16 @@ START_TEST(serial_parallel_slurm_agree)
     char path[PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/parallel", tmp);
     ck_assert(exists(path, "parallel.joblog"));
+}
+END_TEST
 
-    /* Slurm: a cluster of our own, 3 array tasks of 2 points.  Its folder straight in
-     * /tmp: munged wants every folder above its socket searchable by all. */
-    snprintf(cluster, sizeof cluster, "/tmp/lce_slurm.XXXXXX");
-    ck_assert_ptr_nonnull(mkdtemp(cluster));
-    char cmd[4 * PATH_MAX];
-    snprintf(cmd, sizeof cmd, "'%s/tests/slurm-cluster.sh' start '%s' > '%s/started'", root, cluster, cluster);
-    int st = system(cmd);
-    cluster_up = 1; /* stop whatever started */
-    if (st != 0) {
+START_TEST(slurm_agrees_and_is_safe)
+{
+    /* Slurm: 3 array tasks of 2 points, the same table as serial */
+    char e[16384], path[PATH_MAX + 64];
+    const char *ser[] = {"--engine", "serial", NULL};
+    ck_assert_msg(sweep("serial", ser, e, sizeof e) == 0, "%s", e);
+    if (cluster_status != 0) {
         ck_assert_msg(!getenv("CI"), "CI: the test Slurm did not start (see %s/*.log)", cluster);
         fprintf(stderr, "engines: Slurm part SKIPPED (needs root and slurm-wlm, munge)\n");
         return;
@@ -344,10 +431,17 @@ START_TEST(serial_parallel_slurm_agree)
     snprintf(conf, sizeof conf, "%s/slurm.conf", cluster);
     setenv("SLURM_CONF", conf, 1);
     const char *slu[] = {"--engine", "slurm", "--batch", "2", "--wait", NULL};
-    st = sweep("slurm", slu, e, sizeof e);
+    int st = sweep("slurm", slu, e, sizeof e);
     fprintf(stderr, "%s", e);
     ck_assert_msg(st == 0, "%s", e);
     ck_assert_msg(strstr(e, "(3 tasks of 2 points)"), "%s", e);
+    /* the job's state while it waits and runs, from squeue ("job 1: 3 pending (None)") */
+    const char *sub = strstr(e, "submitted job ");
+    char jl[96];
+    int jn = -1;
+    ck_assert(sub && sscanf(sub, "submitted job %d", &jn) == 1);
+    snprintf(jl, sizeof jl, "lcebeam: job %d: ", jn);
+    ck_assert_msg(strstr(e, jl) && (strstr(strstr(e, jl), "pending (") || strstr(strstr(e, jl), "running")), "%s", e);
     same("serial", "slurm");
     snprintf(path, sizeof path, "%s/slurm", tmp);
     ck_assert(exists(path, "sweep.sbatch"));
@@ -356,7 +450,8 @@ START_TEST(serial_parallel_slurm_agree)
     ck_assert_msg(sweep("nosubmit", nos, e, sizeof e) == 0, "%s", e);
     snprintf(path, sizeof path, "%s/nosubmit", tmp);
     ck_assert(exists(path, "sweep.sbatch") && !exists(path, "points/0000/summary.tsv"));
-    slurm_cancel_then_resume();
+    slurm_live_job_then_attach();
+    slurm_ctrl_c_cancels_then_resume();
     unsetenv("SLURM_CONF");
 }
 END_TEST
@@ -387,9 +482,15 @@ int main(void)
     TCase *tc = tcase_create("engines");
     tcase_add_checked_fixture(tc, setup, teardown);
     tcase_set_timeout(tc, 300);
-    tcase_add_test(tc, serial_parallel_slurm_agree);
+    tcase_add_test(tc, serial_parallel_agree);
     tcase_add_test(tc, missing_programs_named);
     tcase_add_test(tc, parallel_sigterm_then_resume);
     suite_add_tcase(s, tc);
+    TCase *ts = tcase_create("slurm");
+    tcase_add_unchecked_fixture(ts, cluster_setup, cluster_teardown);
+    tcase_add_checked_fixture(ts, setup, teardown);
+    tcase_set_timeout(ts, 300);
+    tcase_add_test(ts, slurm_agrees_and_is_safe);
+    suite_add_tcase(s, ts);
     return check_run(s);
 }
