@@ -152,6 +152,9 @@ const double *lce_stab_reduced(const lce_stab *st);
 
 #define LCE_STAB_MAXPATH 512
 #define LCE_STAB_MAXCROSS 16
+#define LCE_STAB_NOTE 1400   /* bytes of a note: the longest reason (a grazing refusal,
+                              * ~420 bytes with its key's location and every number at its
+                              * widest) with the point's "KEY = value: " before it */
 
 typedef struct {
     char key[64];           /* a real-valued scene key */
@@ -180,10 +183,22 @@ typedef struct {
     int crit_refined[LCE_STAB_MAXCROSS];  /* 1: to rtol; 0: the bracket only, a point
                                            * inside not analysable (cross_note) */
     int crit_dir[LCE_STAB_MAXCROSS];      /* +1 sigma rises through 0 with key, -1 falls */
+    /* lce_stab_find_err only (lce_stab_find: err NAN, n_s the scene's): crit and crit_freq
+     * are then Richardson's extrapolation from the fine solve (n_s elements) and the coarse
+     * one (n_s_coarse), crit_err, crit_freq_err the fine solve's error it estimates
+     * (|fine - coarse|/(r^2 - 1), r = n_s/n_s_coarse: the mesh order 2), which bounds the
+     * extrapolated value's; NAN: not estimated (why: cross_note) */
+    double crit_err[LCE_STAB_MAXCROSS], crit_freq_err[LCE_STAB_MAXCROSS];
+    double crit_fine[LCE_STAB_MAXCROSS], crit_coarse[LCE_STAB_MAXCROSS];
+    double freq_fine[LCE_STAB_MAXCROSS], freq_coarse[LCE_STAB_MAXCROSS];
+    int crit_n_s[LCE_STAB_MAXCROSS], crit_n_s_coarse[LCE_STAB_MAXCROSS];
     int n_eval, n_full_eig, n_tracked;    /* evaluations, full eigen solves, tracked */
-    int n_skipped;                        /* grid points where the analysis did not apply */
-    char note[256];                       /* the first reason a point was skipped */
-    char cross_note[256];                 /* the first reason a crossing stayed a bracket */
+    int n_grid;                           /* grid points sampled */
+    int n_skipped;                        /* points (grid or bracket) where the analysis did
+                                           * not apply; the path holds them with ok = 0 */
+    int n_grid_ok;                        /* grid points analysed */
+    char note[LCE_STAB_NOTE];             /* the first reason a point was skipped */
+    char cross_note[LCE_STAB_NOTE];       /* the first reason a crossing stayed a bracket */
     int steady_worst;                     /* the most expensive steady method used */
 } lce_stab_find_result;
 
@@ -198,5 +213,50 @@ void lce_stab_find_defaults(lce_stab_find_opts *o);
  * key or range, or a value the scene refuses (err says which); LCE_ENOMEM. */
 int lce_stab_find(const lce_params *p, const lce_stab_find_opts *o, lce_stab_find_result *res,
                   char *err, size_t errlen);
+
+/* The skipped points of the path named as runs of neighbours: "KEY = a .. b (n points),
+ * KEY = c" into buf (empty when none); never cut silently (ends in "..." if len is short). */
+void lce_stab_skipped_ranges(const lce_stab_find_result *res, const char *key, char *buf, size_t len);
+
+/* ---- the discretization from tol, and the error of what is found (issue 21) --------
+ * A critical value's relative error target is LCE_STAB_TOL_FACTOR tol (1e-3 at the
+ * default tol = 1e-4: tol is a run's tip accuracy in units of L; docs/stability.md,
+ * Discretization). */
+#define LCE_STAB_TOL_FACTOR 10.0
+
+/* alpha within LCE_STAB_ALPHA_SNAP of pi/2 (mod pi), i.e. pi/2 as rounded to four
+ * decimals (1.5708), taken as exactly that: the light along the straight beam, the
+ * grazing case the analysis linearizes by its odd part.  Returns 1 (and sets p->alpha)
+ * when it moved alpha, else 0. */
+#define LCE_STAB_ALPHA_SNAP 5e-5
+int lce_stab_snap_alpha(lce_params *p);
+
+/* out = in with the discretization the analysis takes from tol: n_z as a run takes it
+ * (lce_split_choose), a uniform mesh (the threshold's error is smallest there), n_s
+ * (even) from the measured error model of a critical value K/n_s^2 <= target
+ * (stability_tol.c), alpha snapped (lce_stab_snap_alpha).  A key set on the command line
+ * is taken as it is; a scene file's n_s and n_z are floors.  *grow: 1 when n_s may be
+ * doubled where the Richardson estimate is above target (n_s not set on the command
+ * line, tol > 0).  buf: one line saying what was chosen and why.  LCE_OK, LCE_ENOMEM, or
+ * LCE_EPARSE (err: the chosen discretization cannot be built). */
+int lce_stab_choose(const lce_params *in, lce_params *out, int *grow, char *buf, size_t len);
+
+/* The model's relative error of a critical value on n_s uniform elements. */
+double lce_stab_ns_error(int n_s);
+
+/* lce_stab_find with errors (issue 21): the grid and a first refinement on the coarse
+ * mesh (n_s/2 elements: the path), then every crossing refined again on p's n_s (Brent
+ * from a bracket about the coarse one), Richardson between the two (the result's crit,
+ * crit_err...).  grow: while a crossing's estimate is above target (relative) n_s is
+ * doubled (at most to 128) and the crossing solved again, the last fine solve the new
+ * coarse one.  p's n_s < 4: no estimate (crit_err NAN).  Codes as lce_stab_find. */
+int lce_stab_find_err(const lce_params *p, const lce_stab_find_opts *o, int grow, double target,
+                      lce_stab_find_result *res, char *err, size_t errlen);
+
+/* The leading eigenvalue md (of p's discretization) tracked on n_s/2 elements: the
+ * coarse growth rate and angular frequency, for Richardson (mesh order 2).  LCE_OK;
+ * LCE_ENEWTON when the coarse analysis fails or its eigenvalue is not md's branch;
+ * LCE_ENOMEM; LCE_EARG when n_s < 4. */
+int lce_stab_mode_coarse(const lce_params *p, const lce_stab_mode *md, double *re, double *im);
 
 #endif

@@ -225,7 +225,7 @@ typedef struct {
 
 static int fail(const where_t *w, const char *key, size_t keylen, const char *fmt, ...)
 {
-    char q[200], reason[300];
+    char q[200], reason[1024];   /* the stability analysis's grazing refusals reach ~420 bytes */
     va_list ap;
     lce_params_quote(q, sizeof q, key, keylen);
     va_start(ap, fmt);
@@ -471,7 +471,7 @@ int lce_params_set(lce_params *p, const char *kv, char *err, size_t errlen)
 /* Cross-key error attributed to the place where key k was last set. */
 static int cross_fail(const lce_params *p, int k, char *err, size_t errlen, const char *fmt, ...)
 {
-    char reason[300];
+    char reason[1024];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(reason, sizeof reason, fmt, ap);

@@ -20,6 +20,12 @@
 #include "lce_alloc.h"
 #include "mesh.h"
 
+/* reasons: a point's (evaluate: up to 1023 bytes) with "KEY = value: " before it fits
+ * WHY_LEN; a fine solve's with "on N elements: " FINE_WHY; either with "KEY crossing N "
+ * LCE_STAB_NOTE (the compiler checks the sums: -Wformat-truncation) */
+#define WHY_LEN 1120
+#define FINE_WHY 1200
+
 void lce_stab_find_defaults(lce_stab_find_opts *o)
 {
     memset(o, 0, sizeof *o);
@@ -34,7 +40,7 @@ typedef struct {
     lce_params q;             /* the scene at the key value being evaluated */
     double *th;               /* warm start (the last steady state's angles) */
     int n_cs, have_th;
-    char why[256];            /* why the last skipped point was skipped */
+    char why[WHY_LEN];        /* why the last skipped point was skipped */
     char *err;
     size_t errlen;
 } finder;
@@ -52,6 +58,7 @@ static int set_key(finder *f, double v)
     f->q = *f->base;
     snprintf(kv, sizeof kv, "%s=%.17g", f->o->key, v);
     int rc = lce_params_set(&f->q, kv, e, sizeof e);
+    if (rc == LCE_OK) lce_stab_snap_alpha(&f->q);   /* --find alpha=...:1.5708 */
     if (rc == LCE_OK) rc = lce_params_validate(&f->q, e, sizeof e);
     if (rc == LCE_OK) rc = lce_mesh_validate(&f->q, e, sizeof e);
     if (rc == LCE_ENOMEM) return rc;
@@ -264,10 +271,16 @@ int lce_stab_find(const lce_params *p, const lce_stab_find_opts *o, lce_stab_fin
     const int logx = o->lo > 0.0 && o->hi / o->lo >= 10.0, G = o->points;
     lce_stab_point prev = {0}, cur;
     int rc = LCE_OK, have_prev = 0;
+    for (int c = 0; c < LCE_STAB_MAXCROSS; c++) {
+        res->crit_err[c] = res->crit_freq_err[c] = NAN;
+        res->crit_n_s[c] = p->n_s;
+    }
     for (int g = 0; g < G && rc == LCE_OK; g++) {
         const double t = (double)g / (G - 1);
         const double v = g == G - 1 ? o->hi : logx ? o->lo * pow(o->hi / o->lo, t) : o->lo + t * (o->hi - o->lo);
         rc = evaluate(&f, v, 0, 0.0, 0.0, &cur);
+        if (rc == LCE_OK) res->n_grid++;
+        if (rc == LCE_OK && cur.ok) res->n_grid_ok++;
         if (rc != LCE_OK || !cur.ok) { have_prev = 0; continue; }
         if (have_prev && (sigma_of(&prev.lead) > 0.0) != (sigma_of(&cur.lead) > 0.0)) {
             rc = refine(&f, &prev, &cur);
@@ -279,4 +292,189 @@ int lce_stab_find(const lce_params *p, const lce_stab_find_opts *o, lce_stab_fin
     lce_free(f.th);
     qsort(res->path, (size_t)res->n_path, sizeof *res->path, cmp_point);
     return rc;
+}
+
+void lce_stab_skipped_ranges(const lce_stab_find_result *res, const char *key, char *buf, size_t len)
+{
+    size_t o = 0;
+    if (len) buf[0] = '\0';
+    for (int k = 0; k < res->n_path;) {
+        if (res->path[k].ok) { k++; continue; }
+        int j = k;
+        while (j + 1 < res->n_path && !res->path[j + 1].ok) j++;
+        char item[160];
+        if (j == k) snprintf(item, sizeof item, "%s%s = %.6g", o ? ", " : "", key, res->path[k].key);
+        else
+            snprintf(item, sizeof item, "%s%s = %.6g .. %.6g (%d points)", o ? ", " : "", key, res->path[k].key,
+                     res->path[j].key, j - k + 1);
+        const size_t n = strlen(item);
+        if (o + n + 4 > len) {   /* no room: say so, never cut silently */
+            if (len >= 4) snprintf(buf + (o + 4 <= len ? o : len - 4), 4, "...");
+            return;
+        }
+        memcpy(buf + o, item, n + 1);
+        o += n;
+        k = j + 1;
+    }
+}
+
+/* ---- errors: the crossing again on a finer mesh, Richardson (issue 21) ------------- */
+
+#define NS_MAX 128   /* lce_stab_find_err grows n_s at most to this */
+
+/* dsigma/dkey at x from the analysed points of the path nearest on either side (the
+ * grid's and Brent's); NAN when there are none. */
+static double path_slope(const lce_stab_find_result *r, double x)
+{
+    const lce_stab_point *lo = NULL, *hi = NULL;
+    for (int k = 0; k < r->n_path; k++) {
+        const lce_stab_point *q = &r->path[k];
+        if (!q->ok) continue;
+        if (q->key < x && (!lo || q->key > lo->key)) lo = q;
+        if (q->key > x && (!hi || q->key < hi->key)) hi = q;
+    }
+    if (!lo || !hi) return NAN;
+    return (sigma_of(&hi->lead) - sigma_of(&lo->lead)) / (hi->key - lo->key);
+}
+
+/* The crossing of direction dir near x0 on pf's mesh: sigma at x0 (the eigenvalue
+ * tracked from the coarse crossing's, 0 + i omega0), a step toward the
+ * root by the slope (1.5x the secant's, so that one step usually brackets it; doubled
+ * while sigma keeps its sign, at most 8 steps, within [lo, hi]), then refine (Brent,
+ * tracked, confirmed by a full solve).  LCE_OK with *crit, *freq [Hz]; LCE_ENEWTON when
+ * not found (why); LCE_ENOMEM.  The evaluations are counted into main. */
+static int fine_cross(const lce_params *pf, const lce_stab_find_opts *o, lce_stab_find_result *main,
+                      double x0, double slope, int dir, double omega0, double *crit, double *freq, char *why,
+                      size_t wl)
+{
+    lce_stab_find_result *r = lce_calloc(1, sizeof *r);
+    if (!r) return LCE_ENOMEM;
+    char e[LCE_STAB_NOTE] = "";
+    finder f = {pf, o, r, *pf, NULL, 0, 0, "", e, sizeof e};
+    f.n_cs = (pf->quad_s == 2 ? 2 : 1) * pf->n_s;
+    if (!(f.th = lce_calloc((size_t)f.n_cs, sizeof *f.th))) {
+        lce_free(r);
+        return LCE_ENOMEM;
+    }
+    lce_stab_point pa, pb;
+    /* the coarse crossing's branch (sigma 0, omega0), not whatever leads at x0: on a finer
+     * mesh an unresolved mode of the coarse one may lead where the branch is just below 0 */
+    int found = 0, rc = evaluate(&f, x0, 1, 0.0, omega0, &pa);
+    const double scale = fmax(fabs(x0), 1e-3 * (o->hi - o->lo));
+    snprintf(why, wl, "on %d elements: no sign change of sigma near %s = %.6g", pf->n_s, o->key, x0);
+    if (rc == LCE_OK && pa.ok) {
+        double sa = sigma_of(&pa.lead);
+        double step = -1.5 * sa / slope;
+        if (!isfinite(step) || (step > 0.0) != (sa * dir < 0.0)) step = (sa * dir < 0.0 ? 1.0 : -1.0) * 1e-2 * scale;
+        step = copysign(fmin(fmax(fabs(step), 1e-7 * scale), 0.1 * scale), step);
+        if (sa == 0.0) {
+            found = 1;
+            *crit = x0;
+            *freq = pa.lead.im / (2.0 * 3.14159265358979323846);
+        }
+        for (int k = 0; k < 8 && rc == LCE_OK && !found; k++) {
+            const double x1 = fmin(fmax(pa.key + step, o->lo), o->hi);
+            if (x1 == pa.key) break;   /* at the end of the range */
+            rc = evaluate(&f, x1, 1, pa.lead.re + slope * (x1 - pa.key), pa.lead.im, &pb);
+            if (rc != LCE_OK) break;
+            if (!pb.ok) {
+                snprintf(why, wl, "on %d elements: %s", pf->n_s, f.why);
+                break;
+            }
+            const double sb = sigma_of(&pb.lead);
+            if (sb == 0.0 || (sb > 0.0) != (sa > 0.0)) {
+                found = 2;
+                break;
+            }
+            pa = pb;
+            sa = sb;
+            step *= 2.0;
+        }
+        if (found == 2) {
+            const lce_stab_point lo = pa.key < pb.key ? pa : pb, hi = pa.key < pb.key ? pb : pa;
+            rc = refine(&f, &lo, &hi);
+            found = 0;
+            if (rc == LCE_OK && r->n_cross == 1 && r->crit_refined[0] && r->crit_dir[0] == dir) {
+                found = 1;
+                *crit = r->crit[0];
+                *freq = r->crit_freq[0];
+            } else if (rc == LCE_OK) {
+                snprintf(why, wl, "on %d elements: the crossing %s (%s)", pf->n_s,
+                         r->n_cross != 1 || r->crit_dir[0] == dir ? "was not refined" : "has the other direction",
+                         f.why[0] ? f.why : "tracking lost");
+            }
+        }
+    } else if (rc == LCE_OK) {
+        snprintf(why, wl, "on %d elements: %s", pf->n_s, f.why);
+    }
+    main->n_eval += r->n_eval;
+    main->n_full_eig += r->n_full_eig;
+    main->n_tracked += r->n_tracked;
+    if (r->steady_worst > main->steady_worst) main->steady_worst = r->steady_worst;
+    lce_free(f.th);
+    lce_free(r);
+    if (rc == LCE_EPARSE) rc = LCE_ENEWTON;   /* a value the finer scene refuses: no estimate */
+    return rc != LCE_OK ? rc : found ? LCE_OK : LCE_ENEWTON;
+}
+
+int lce_stab_find_err(const lce_params *p, const lce_stab_find_opts *o, int grow, double target,
+                      lce_stab_find_result *res, char *err, size_t errlen)
+{
+    const int N = p->n_s, Nc = N / 2;
+    if (Nc < 2) {
+        int rc = lce_stab_find(p, o, res, err, errlen);
+        if (rc == LCE_OK && res->n_cross && !res->cross_note[0])
+            snprintf(res->cross_note, sizeof res->cross_note, "n_s = %d: too few elements for a coarser solve, "
+                     "no error estimate", N);
+        return rc;
+    }
+    lce_params pc = *p;
+    pc.n_s = Nc;
+    int rc = lce_stab_find(&pc, o, res, err, errlen);
+    if (rc != LCE_OK) return rc;
+    for (int c = 0; c < res->n_cross; c++) {
+        res->crit_coarse[c] = res->crit_fine[c] = res->crit[c];
+        res->freq_coarse[c] = res->freq_fine[c] = res->crit_freq[c];
+        res->crit_n_s[c] = res->crit_n_s_coarse[c] = Nc;
+        if (!res->crit_refined[c]) continue;   /* a bracket only: no estimate */
+        const double slope = path_slope(res, res->crit[c]);
+        double xc = res->crit[c], fc = res->crit_freq[c];
+        int nc = Nc, n = N;
+        for (;;) {
+            lce_params pf = *p;
+            pf.n_s = n;
+            double xf = NAN, ff = NAN;
+            char why[FINE_WHY];
+            rc = lce_mesh_validate(&pf, why, sizeof why) == LCE_OK
+                     ? fine_cross(&pf, o, res, xc, slope, res->crit_dir[c], 2.0 * 3.14159265358979323846 * fc, &xf,
+                                  &ff, why, sizeof why)
+                     : LCE_ENEWTON;
+            if (rc == LCE_ENEWTON) {
+                if (!res->cross_note[0])
+                    snprintf(res->cross_note, sizeof res->cross_note, "%s crossing %d %s", o->key, c + 1, why);
+                rc = LCE_OK;
+                break;
+            }
+            if (rc != LCE_OK) return rc;
+            const double r = (double)n / nc, q = 1.0 / (r * r - 1.0);   /* order 2 */
+            res->crit_fine[c] = xf;
+            res->freq_fine[c] = ff;
+            res->crit_coarse[c] = xc;
+            res->freq_coarse[c] = fc;
+            res->crit_n_s[c] = n;
+            res->crit_n_s_coarse[c] = nc;
+            res->crit[c] = xf + q * (xf - xc);
+            res->crit_freq[c] = ff + q * (ff - fc);
+            res->crit_err[c] = q * fabs(xf - xc);
+            res->crit_freq_err[c] = q * fabs(ff - fc);
+            const int met = res->crit_err[c] <= target * fabs(res->crit[c]) &&
+                            res->crit_freq_err[c] <= target * fabs(res->crit_freq[c]);
+            if (!grow || met || 2 * n > NS_MAX) break;
+            xc = xf;
+            fc = ff;
+            nc = n;
+            n *= 2;
+        }
+    }
+    return LCE_OK;
 }

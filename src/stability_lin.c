@@ -538,7 +538,8 @@ static int grazing(lce_stab *st, char *err, size_t errlen)
         snprintf(why, sizeof why, "stability: the light grazes the equilibrium at S = %.4g L "
                  "(|cos(theta + alpha)| = %.2g < %g, theta = %.6g rad), where the beam is %s: "
                  "J |cos(theta + alpha)| is not differentiable there and the linearization does "
-                 "not apply; choose alpha away from pi/2 - theta", S / p->L, fabs(c), GRAZE,
+                 "not apply; choose alpha away from pi/2 - theta (light along the straight beam: "
+                 "alpha = pi/2, or within 5e-05 of it, taken as pi/2)", S / p->L, fabs(c), GRAZE,
                  st->th[i], fbig > 1e-12 ? "loaded" : "lit asymmetrically");
         return lce_params_key_error(p, "alpha", err, errlen, why);
     }

@@ -298,7 +298,8 @@ int lce_stab_steady(lce_stab *st, const double *theta0, char *err, size_t errlen
         char why[512];
         snprintf(why, sizeof why, "stability: the steady iteration ends where the light grazes the "
                  "beam (|cos(theta + alpha)| = %.2g at a lit section): J |cos(theta + alpha)| is not "
-                 "differentiable there, no linearization applies; choose alpha away from pi/2 - theta",
+                 "differentiable there, no linearization applies; choose alpha away from pi/2 - theta "
+                 "(light along the straight beam: alpha = pi/2, or within 5e-05 of it, taken as pi/2)",
                  graze_min(st, th));
         return lce_params_key_error(st->p, "alpha", err, errlen, why);
     }

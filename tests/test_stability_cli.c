@@ -107,7 +107,7 @@ static const char *value(const char *file, const char *key)
 START_TEST(test_analysis_and_find)
 {
     /* on 16 elements, the mesh docs/stability.md's numbers are measured on (oscill ships 20) */
-    const char *set[] = {"--set", "n_s=16", "--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
+    const char *set[] = {"--set", "n_s=16", "--set", "mesh_grade=10", "--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
                          "--set", "J=1000", NULL};
     result r = run_stab(set);
     ck_assert_msg(r.status == 0, "exit %d: %s", r.status, r.err);
@@ -125,13 +125,15 @@ START_TEST(test_analysis_and_find)
     const double f = atof(value("summary.tsv", "leading_freq_Hz"));
     ck_assert_double_lt(fabs(f - 18.7156), 1e-3);
     /* --find: the critical J and its frequency */
-    const char *fnd[] = {"--set", "n_s=16", "--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
+    const char *fnd[] = {"--set", "n_s=16", "--set", "mesh_grade=10", "--set", "decay=on", "--set", "tau=1", "--set", "damping=0.5", "--set", "alpha=1.2",
                          "--find", "J=100:1e5", "--force", NULL};
     r = run_stab(fnd);
     ck_assert_msg(r.status == 0, "exit %d: %s", r.status, r.err);
     fprintf(stderr, "%s", r.err);
     free(r.err);
-    const double Jc = atof(value("summary.tsv", "critical_J")), fc = atof(value("summary.tsv", "critical_freq_Hz"));
+    /* n_s and mesh_grade set: taken as given; the 16 elements' own answer is critical_J_fine
+     * (critical_J: Richardson's from 16 and 8, test_stability_err) */
+    const double Jc = atof(value("summary.tsv", "critical_J_fine")), fc = atof(value("summary.tsv", "critical_freq_Hz_fine"));
     fprintf(stderr, "summary.tsv: critical_J %.9g, critical_freq_Hz %.9g, crossings %s\n", Jc, fc,
             value("summary.tsv", "crossings"));
     ck_assert_double_lt(fabs(Jc - 738.3555) / 738.3555, 1e-6);
