@@ -326,7 +326,8 @@ static int write_find(const lce_params *p, const stab_opts *so, const lce_stab_f
     lce_fmt_put(sum, len, o, "skipped_points\t%s\nskip_note\t%s\n", ranges[0] ? ranges : "none",
         res->note[0] ? res->note : "none");
     if (res->n_skipped)
-        msg("warning: %d points could not be analysed (%s): %s", res->n_skipped, ranges, res->note);
+        msg("warning: %d point%s could not be analysed (%s): %s", res->n_skipped, res->n_skipped > 1 ? "s" : "", ranges,
+            res->note);
     return 0;
 }
 

@@ -24,7 +24,9 @@ typedef struct {
     char *err;
 } result;
 
-/* The program with args (stability data/oscill.scene first) and --out tmp/out. */
+static const char *scene_arg = "data/oscill.scene";
+
+/* The program with args (stability SCENE first: scene_arg) and --out tmp/out. */
 static result run_stab(const char *const *args)
 {
     static int seq;
@@ -32,7 +34,7 @@ static result run_stab(const char *const *args)
     char out[PATH_MAX + 8], po[PATH_MAX + 32], pe[PATH_MAX + 32];
     int n = 0;
     argv[n++] = "stability";
-    argv[n++] = "data/oscill.scene";
+    argv[n++] = scene_arg;
     for (int i = 0; args[i] && n < 28; i++) argv[n++] = args[i];
     snprintf(out, sizeof out, "%s/out", tmp);
     argv[n++] = "--out";
@@ -87,7 +89,7 @@ END_TEST
 /* The value of key in the file's "key\tvalue" lines (static), or NULL. */
 static const char *value(const char *file, const char *key)
 {
-    static char v[256];
+    static char v[4096];
     char path[PATH_MAX + 32], *txt;
     size_t n;
     snprintf(path, sizeof path, "%s/out/%s", tmp, file);
@@ -143,6 +145,95 @@ START_TEST(test_analysis_and_find)
 }
 END_TEST
 
+/* The value and its error have the same decimals, the error at most two significant
+ * digits (no digit the error does not support). */
+static void check_digits(const char *key)
+{
+    char ek[80], v[64], e[64];
+    snprintf(ek, sizeof ek, "%s_err", key);
+    snprintf(v, sizeof v, "%s", value("summary.tsv", key));
+    snprintf(e, sizeof e, "%s", value("summary.tsv", ek));
+    const char *dv = strchr(v, '.'), *de = strchr(e, '.');
+    const int decv = dv ? (int)strlen(dv + 1) : 0, dece = de ? (int)strlen(de + 1) : 0;
+    ck_assert_msg(decv == dece, "%s %s +- %s: decimals differ", key, v, e);
+    int sig = 0, lead = 1;
+    for (const char *c = e; *c; c++) {
+        if (*c == '.' || (*c == '0' && lead)) continue;
+        lead = 0;
+        sig++;
+    }
+    ck_assert_msg(sig >= 1 && sig <= 2, "%s_err %s: %d significant digits", key, e, sig);
+}
+
+/* issue 22: no refusal passed off as an answer, no message cut; an analysis redone
+ * without --force; issue 21: the digits follow the error. */
+START_TEST(test_refusals_whole)
+{
+    scene_arg = "data/oscill_sustained.scene";
+    const char *tail = "taken as pi/2)";
+    /* 9.6e-5 off pi/2, J from 5000: every point at grazing: exit 2, the reason whole */
+    const char *none[] = {"--set", "alpha=1.5707", "--find", "J=5000:20000", NULL};
+    result r = run_stab(none);
+    fprintf(stderr, "%s", r.err);
+    ck_assert_msg(r.status == 2, "exit %d: %s", r.status, r.err);
+    ck_assert_msg(strstr(r.err, "none of the 16 points of J in [5000, 20000] could be analysed"), "%s", r.err);
+    const size_t n = strlen(r.err), tl = strlen(tail);
+    ck_assert_msg(n > tl + 1 && !strncmp(r.err + n - tl - 1, tail, tl), "cut: [%s]", r.err);
+    ck_assert(!out_exists());
+    free(r.err);
+    /* alpha = 1.507: the top of the range not analysable, named in the warning and the summary */
+    const char *part[] = {"--set", "alpha=1.507", "--set", "n_s=16", "--find", "J=500:20000", "--find-all", NULL};
+    r = run_stab(part);
+    fprintf(stderr, "%s", r.err);
+    ck_assert_msg(r.status == 0, "exit %d: %s", r.status, r.err);
+    ck_assert_msg(strstr(r.err, "could not be analysed (J = "), "%s", r.err);
+    free(r.err);
+    const char *note = value("summary.tsv", "skip_note");
+    ck_assert_msg(strlen(note) > tl && !strcmp(note + strlen(note) - tl, tail), "skip_note cut: [%s]", note);
+    ck_assert_msg(strstr(value("summary.tsv", "skipped_points"), "J = 5848.04"), "%s",
+                  value("summary.tsv", "skipped_points"));
+    check_digits("critical_J");
+    check_digits("critical_freq_Hz");
+    /* the same again, no --force: redone */
+    char id[128];
+    snprintf(id, sizeof id, "%s", value("summary.tsv", "run_id"));
+    r = run_stab(part);
+    ck_assert_msg(r.status == 0, "second identical analysis: exit %d: %s", r.status, r.err);
+    free(r.err);
+    ck_assert_str_ne(value("summary.tsv", "run_id"), id);
+    /* a folder holding something else (a run's summary) is kept without --force */
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/out/summary.tsv", tmp);
+    FILE *f = fopen(path, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs("run_id\tsome-run\nstatus\tcomplete\n", f);
+    fclose(f);
+    r = run_stab(part);
+    ck_assert_msg(r.status == 1, "over a run: exit %d: %s", r.status, r.err);
+    free(r.err);
+    ck_assert_str_eq(value("summary.tsv", "run_id"), "some-run");
+    scene_arg = "data/oscill.scene";
+}
+END_TEST
+
+/* --help names the default folder as the program makes it. */
+START_TEST(test_help_folder)
+{
+    char po[PATH_MAX + 32], pe[PATH_MAX + 32];
+    const char *argv[] = {"--help", NULL};
+    snprintf(po, sizeof po, "%s/help.out", tmp);
+    snprintf(pe, sizeof pe, "%s/help.err", tmp);
+    ck_assert_int_eq(bin_wait(bin_spawn(bin, root, argv, po, pe)), 0);
+    size_t n;
+    char *a = read_all(po, &n), *b = read_all(pe, &n);
+    ck_assert_msg((a && strstr(a, "out/NAME-HASH-stability")) || (b && strstr(b, "out/NAME-HASH-stability")),
+                  "--help: [%s]", a ? a : "");
+    ck_assert(!(a && strstr(a, "NAME-stability[-HASH]")));
+    free(a);
+    free(b);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("stability_cli");
@@ -151,6 +242,8 @@ int main(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_refusals);
     tcase_add_test(tc, test_analysis_and_find);
+    tcase_add_test(tc, test_refusals_whole);
+    tcase_add_test(tc, test_help_folder);
     suite_add_tcase(s, tc);
     return check_run(s);
 }
