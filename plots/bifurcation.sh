@@ -37,8 +37,8 @@ first=$(ls -d "$DIR"/points/*/ | head -1)
 point_scene "$first"
 range=$(for d in "$DIR"/points/*/; do awk -F'\t' '$1=="J" {print $2}' "$d/summary.tsv"; done | \
   awk 'NR == 1 {lo = hi = $1} {if ($1 < lo) lo = $1; if ($1 > hi) hi = $1} END {printf "%g:%g", lo / 2, hi * 2}')
-"$BIN" stability "$first/point.scene" --find J=$range --out "$DIR/stability" --force 2>/dev/null
-Jc=$(awk -F'\t' '$1=="critical_J" {print $2}' "$DIR/stability/summary.tsv")
+"$BIN" stability "$first/point.scene" --set tol=0 --find J=$range --out "$DIR/stability" --force 2>/dev/null   # tol = 0: on the runs' own mesh
+Jc=$(awk -F'\t' '$1=="critical_J_fine" {print $2}' "$DIR/stability/summary.tsv")
 rm -f "$DIR/envelope_small.tsv" "$DIR/envelope_large.tsv"
 printf "# J\ttip_angle0\tA_final_m\tgrowth_end_per_s\tsigma_per_s\tp_fit\tc_fit\tA_star_m\n" > "$DIR/bifurcation.tsv"
 for d in "$DIR"/points/*/; do
@@ -46,7 +46,7 @@ for d in "$DIR"/points/*/; do
   J=$(awk -F'\t' '$1=="J" {print $2}' "$d/summary.tsv")
   a0=$(awk -F'\t' '$1=="tip_angle0" {print $2}' "$d/summary.tsv")
   point_scene "$d"
-  sig=$("$BIN" stability "$d/point.scene" --out "$d/stability" --force 2>/dev/null && \
+  sig=$("$BIN" stability "$d/point.scene" --set tol=0 --out "$d/stability" --force 2>/dev/null && \
         awk -F'\t' '$1=="leading_sigma_per_s" {print $2}' "$d/stability/summary.tsv" || echo nan)
   env=$(awk -v a=$a0 -v d="$DIR" 'BEGIN {print d (a < -0.5 ? "/envelope_large.tsv" : "/envelope_small.tsv")}')
   awk -F'\t' -v J=$J -v a0=$a0 -v sig=$sig -v env="$env" '!/^#/ {

@@ -15,15 +15,15 @@ set -eu
 BIN=${1:-bin/lcebeam}
 DIR=${2:-build/stability_check}
 mkdir -p "$DIR"
-S="--set n_s=16 --set decay=on --set tau=1 --set damping=0.5 --set alpha=1.2"   # 16 elements: the mesh docs/stability.md quotes (oscill ships 20)
+S="--set n_s=16 --set mesh_grade=10 --set decay=on --set tau=1 --set damping=0.5 --set alpha=1.2"   # 16 graded elements: the mesh docs/stability.md quotes (oscill ships 20); the runs and the analysis on the same mesh (critical_J_fine: its own answer, not the extrapolation)
 export OPENBLAS_NUM_THREADS=1
 ucpu() { awk '/^USER/ {print $2 + $3}' "$1"; }   # user + sys seconds from time's output
 
 echo "== 1. the analysis: lcebeam stability --find J=100:1e5 (first crossing)"
 /usr/bin/time -f "USER %U %S" -o "$DIR/find.time" "$BIN" stability data/oscill.scene $S \
   --find J=100:1e5 --out "$DIR/find" --force 2>/dev/null
-Jc=$(awk -F'\t' '$1=="critical_J" {print $2}' "$DIR/find/summary.tsv")
-fc=$(awk -F'\t' '$1=="critical_freq_Hz" {print $2}' "$DIR/find/summary.tsv")
+Jc=$(awk -F'\t' '$1=="critical_J_fine" {print $2}' "$DIR/find/summary.tsv")
+fc=$(awk -F'\t' '$1=="critical_freq_Hz_fine" {print $2}' "$DIR/find/summary.tsv")
 printf "J_c = %.6f W/m^2, onset %.6f Hz, CPU %.3f s (%s evaluations)\n" "$Jc" "$fc" \
   "$(ucpu "$DIR/find.time")" "$(awk -F'\t' '$1=="evaluations" {print $2}' "$DIR/find/summary.tsv")"
 if command -v valgrind >/dev/null 2>&1; then
@@ -72,6 +72,6 @@ for d in "n_s=16 n_z=8" "n_s=16 n_z=16" "n_s=32 n_z=8" "n_s=32 n_z=16" "n_s=64 n
   sets=$(for kv in $d; do printf -- "--set %s " "$kv"; done)
   "$BIN" stability data/oscill.scene $S $sets --find J=700:800 --points 3 --out "$DIR/mesh" --force 2>/dev/null
   printf "%-22s J_c = %.4f W/m^2, onset %.5f Hz\n" "$d" \
-    "$(awk -F'\t' '$1=="critical_J" {print $2}' "$DIR/mesh/summary.tsv")" \
-    "$(awk -F'\t' '$1=="critical_freq_Hz" {print $2}' "$DIR/mesh/summary.tsv")"
+    "$(awk -F'\t' '$1=="critical_J_fine" {print $2}' "$DIR/mesh/summary.tsv")" \
+    "$(awk -F'\t' '$1=="critical_freq_Hz_fine" {print $2}' "$DIR/mesh/summary.tsv")"
 done
