@@ -445,7 +445,9 @@ int lce_stab_find_err(const lce_params *p, const lce_stab_find_opts *o, int grow
             pf.n_s = n;
             double xf = NAN, ff = NAN;
             char why[FINE_WHY];
-            rc = lce_mesh_validate(&pf, why, sizeof why) == LCE_OK
+            const int vr = lce_mesh_validate(&pf, why, sizeof why);
+            if (vr == LCE_ENOMEM) return vr;
+            rc = vr == LCE_OK
                      ? fine_cross(&pf, o, res, xc, slope, res->crit_dir[c], 2.0 * 3.14159265358979323846 * fc, &xf,
                                   &ff, why, sizeof why)
                      : LCE_ENEWTON;

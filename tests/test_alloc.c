@@ -6,6 +6,7 @@
  * see .ci/run), and leave the library usable.  Replaces the address-space-limit test that
  * ASan could not run. */
 #include <check.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -171,6 +172,44 @@ START_TEST(stability_alloc)
         ck_assert_msg(rc == LCE_ENOMEM, "find, k = %ld: rc %d (%s)", k, rc, err);
     }
     fprintf(stderr, "lce_stab_find survives each of its %ld allocations failing\n", k - 1);
+    /* with the error (issue 21): the coarse find on 4 elements, the crossing again on 8 */
+    set(&p, "n_s=8");
+    for (k = 1;; k++) {
+        lce_alloc_fail_at(k);
+        int rc = lce_stab_find_err(&p, &o, 0, 1e-3, &r, err, sizeof err);
+        const long calls = lce_alloc_calls();
+        lce_alloc_fail_at(0);
+        ck_assert_msg(lce_alloc_live() == live0, "find_err, k = %ld: %ld blocks leaked", k, lce_alloc_live() - live0);
+        if (calls < k) {
+            ck_assert_int_eq(rc, LCE_OK);
+            break;
+        }
+        ck_assert_msg(rc == LCE_ENOMEM, "find_err, k = %ld: rc %d (%s)", k, rc, err);
+    }
+    ck_assert_int_eq(r.n_cross, 1);
+    ck_assert(isfinite(r.crit_err[0]));   /* the fine solve ran */
+    fprintf(stderr, "lce_stab_find_err survives each of its %ld allocations failing\n", k - 1);
+    /* the leading eigenvalue on n_s/2 */
+    st = lce_stab_alloc(&p, NULL);
+    ck_assert_ptr_nonnull(st);
+    ck_assert_int_eq(lce_stab_steady(st, NULL, err, sizeof err), LCE_OK);
+    ck_assert_int_eq(lce_stab_linearize(st, err, sizeof err), LCE_OK);
+    ck_assert_int_eq(lce_stab_eigen(st, 1, 1), LCE_OK);
+    const lce_stab_mode md = lce_stab_modes(st)[0];
+    lce_stab_free(st);
+    for (k = 1;; k++) {
+        double re, im;
+        lce_alloc_fail_at(k);
+        int rc = lce_stab_mode_coarse(&p, &md, &re, &im);
+        const long calls = lce_alloc_calls();
+        lce_alloc_fail_at(0);
+        ck_assert_msg(lce_alloc_live() == live0, "mode_coarse, k = %ld: %ld blocks leaked", k, lce_alloc_live() - live0);
+        if (calls < k) {
+            ck_assert_int_eq(rc, LCE_OK);
+            break;
+        }
+        ck_assert_msg(rc == LCE_ENOMEM, "mode_coarse, k = %ld: rc %d", k, rc);
+    }
 }
 END_TEST
 
