@@ -13,7 +13,8 @@
  *   - the choice is 32 elements: 16 err by more than 1e-3 (the reference says so).
  * Grazing: alpha = 1.5708 gives exact pi/2's answer; 9.6e-5 off it is not taken as
  * pi/2; at alpha = 1.507 the points skipped are exactly those whose steady state ends at
- * grazing (each analysed alone), and their range is named. */
+ * grazing (each analysed alone), and their range is named.  A single analysis: the
+ * leading eigenvalue's stated error against 64 elements extrapolated. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -142,6 +143,50 @@ START_TEST(test_growth)
 }
 END_TEST
 
+/* A single analysis: the leading eigenvalue on n_s and, tracked, on n_s/2 (the error
+ * printed: Richardson's estimate of the n_s value's); against 64 elements extrapolated. */
+static void leading(const lce_params *p, int ns, lce_stab_mode *md)
+{
+    static lce_params q;
+    char err[1024];
+    int rc;
+    q = *p;
+    q.n_s = ns;
+    lce_stab *st = lce_stab_alloc(&q, &rc);
+    ck_assert_ptr_nonnull(st);
+    ck_assert_msg(lce_stab_steady(st, NULL, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_msg(lce_stab_linearize(st, err, sizeof err) == LCE_OK, "%s", err);
+    ck_assert_int_eq(lce_stab_eigen(st, 1, 1), LCE_OK);
+    *md = lce_stab_modes(st)[0];
+    lce_stab_free(st);
+}
+
+START_TEST(test_leading_error)
+{
+    static lce_params p, pa;
+    char chosen[1024];
+    int grow;
+    load(&p, "oscill_sustained");
+    set(&p, "J=10000");
+    ck_assert_int_eq(lce_stab_choose(&p, &pa, &grow, chosen, sizeof chosen), LCE_OK);
+    ck_assert_int_eq(pa.n_s, 32);
+    lce_stab_mode m32, m64;
+    double re16, im16;
+    leading(&pa, 32, &m32);
+    ck_assert_int_eq(lce_stab_mode_coarse(&pa, &m32, &re16, &im16), LCE_OK);
+    leading(&pa, 64, &m64);
+    const double eps = fabs(m32.re - re16) / 3.0, eim = fabs(m32.im - im16) / 3.0;
+    const double rref = m64.re + (m64.re - m32.re) / 3.0, iref = m64.im + (m64.im - m32.im) / 3.0;
+    fprintf(stderr, "leading at J = 1e4: sigma %.6f (16: %.6f, 64: %.6f; stated +- %.2g, actual %.2g), "
+            "omega %.5f (+- %.2g, actual %.2g)\n", m32.re, re16, m64.re, eps, fabs(m32.re - rref), m32.im, eim,
+            fabs(m32.im - iref));
+    ck_assert_double_gt(eps, 0.8 * fabs(m32.re - rref));
+    ck_assert_double_lt(eps, 1.25 * fabs(m32.re - rref));
+    ck_assert_double_gt(eim, 0.8 * fabs(m32.im - iref));
+    ck_assert_double_lt(eim, 1.25 * fabs(m32.im - iref));
+}
+END_TEST
+
 START_TEST(test_snap_alpha)
 {
     static lce_params p, a, b;
@@ -250,6 +295,7 @@ int main(void)
     tcase_add_test(tc, test_oscill_error);
     tcase_add_test(tc, test_sustained_error);
     tcase_add_test(tc, test_growth);
+    tcase_add_test(tc, test_leading_error);
     tcase_add_test(tc, test_snap_alpha);
     tcase_add_test(tc, test_skipped_named);
     suite_add_tcase(s, tc);
