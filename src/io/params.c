@@ -106,7 +106,7 @@ static const key_t_ KEYS[] = {
     I(split_max, 30, 1, 10000, "-", "staggered iterations before the step is retried smaller"),
     EN(heat_model, LCE_HEAT_AUTO, HEAT_WORDS, "heat stage: cn (Crank-Nicolson through the thickness), lumped (two-scale: exact mean, quasi-steady profile) or auto (two-scale where its lag is <= 1e-4, else CN)"),
     EN(rod_solver, LCE_RODSOLVE_AUTO, ROD_WORDS, "quasi-static rod: auto (the closed form where it is exact -- clamped-free, no gravity or tip load, so f = 0 by statics -- else Newton) or newton (Newton on the linear-theta element everywhere: the benchmark's full model; with quad_s = 2 it takes the two sections' mean)"),
-    D(tol, 1e-4, 0, 1, 0, "-", "accuracy target of the discretization, a free tip's position in units of L: n_z is raised to the layers the optical thickness h/d asks for, quasi-static clamped-free n_s to what the rod method's order asks for under the variant's turning (light, gravity, tip loads), and (quasi-static, decay = on) dt lowered to the step the cis kinetics' rate Gamma J (Gamma J + 1/tau) asks for (clamped-clamped: the stress relative to its saturation), and (inertia = on, adapt = on, clamped-free, uniform mesh) n_s raised and dt lowered until the first mode's phase drift over t_end (its free vibration from the light's onset and the release, times the steps' and elements' period errors) stays within tol/2, where the scene file's value is coarser (summary.tsv: discretization_chosen), and Crank-Nicolson heat steps split into substeps where its slow mode asks; a key set on the command line is taken as it is; 0 = off"),
+    D(tol, 1e-4, 0, 1, 0, "-", "accuracy target of the discretization, a free tip's position in units of L: n_z is raised to the layers the optical thickness h/d asks for, quasi-static clamped-free n_s to what the rod method's order asks for under the variant's turning (light, gravity, tip loads), and (quasi-static, decay = on) dt lowered to the step the cis kinetics' rate Gamma J (Gamma J + 1/tau) asks for (clamped-clamped: the stress relative to its saturation), and (inertia = on, adapt = on, clamped-free, uniform mesh) n_s raised and dt lowered until the first mode's phase drift over t_end (its free vibration from the light's onset and the release, times the steps' and elements' period errors) stays within tol/2, where the scene file's value is coarser (summary.tsv: discretization_chosen), and Crank-Nicolson heat steps split into substeps where its slow mode asks; a key set on the command line is taken as it is; `lcebeam stability`: n_z as a run, a uniform mesh and n_s for a critical value within 10 tol relative, its error stated by Richardson from n_s/2; 0 = off"),
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 
@@ -225,7 +225,7 @@ typedef struct {
 
 static int fail(const where_t *w, const char *key, size_t keylen, const char *fmt, ...)
 {
-    char q[200], reason[300];
+    char q[200], reason[1024];   /* the stability analysis's grazing refusals reach ~420 bytes */
     va_list ap;
     lce_params_quote(q, sizeof q, key, keylen);
     va_start(ap, fmt);
@@ -471,7 +471,7 @@ int lce_params_set(lce_params *p, const char *kv, char *err, size_t errlen)
 /* Cross-key error attributed to the place where key k was last set. */
 static int cross_fail(const lce_params *p, int k, char *err, size_t errlen, const char *fmt, ...)
 {
-    char reason[300];
+    char reason[1024];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(reason, sizeof reason, fmt, ap);
