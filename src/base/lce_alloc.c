@@ -1,11 +1,13 @@
 /* lce_alloc.c -- the library's allocator and its fault-injection hook (lce_alloc.h). */
 #include "lce_alloc.h"
 
+#include <stdatomic.h>
 #include <stdlib.h>
 
-static long g_fail_at;   /* the call that fails (0: none), counted from the last arming */
-static long g_calls;     /* calls since the last lce_alloc_fail_at */
-static long g_live;      /* blocks taken, not yet released */
+/* Atomic: the fit runs one solver per thread (fit.c), each allocating through here. */
+static _Atomic long g_fail_at;   /* the call that fails (0: none), counted from the last arming */
+static _Atomic long g_calls;     /* calls since the last lce_alloc_fail_at */
+static _Atomic long g_live;      /* blocks taken, not yet released */
 
 void *lce_calloc(size_t n, size_t size)
 {

@@ -8,6 +8,8 @@
  *   lcebeam collect DIR                      (both in main_sweep.c)
  *   lcebeam stability SCENE [--set key=value]... [--find KEY=LO:HI] [--find-all]
  *                 [--points N] [--out DIR] [--force]      (main_stability.c)
+ *   lcebeam fit SCENE --data FILE --fit KEY[,KEY...] [--set key=value]... [--out DIR]
+ *                 [--jobs N] [--max-runs N] [--force]      (main_fit.c)
  *   lcebeam --help | --version
  *
  * Every message is one line starting "lcebeam: ".  Exit status: 0 success, 1 output
@@ -63,6 +65,8 @@ static void usage(FILE *f)
           "       lcebeam collect DIR\n"
           "       lcebeam stability SCENE [--set key=value]... [--find KEY=LO:HI] [--find-all]\n"
           "                     [--points N] [--out DIR] [--force]\n"
+          "       lcebeam fit SCENE --data FILE --fit KEY[,KEY...] [--set key=value]...\n"
+          "                     [--out DIR] [--jobs N] [--max-runs N] [--force]\n"
           "       lcebeam --help | --version\n"
           "\n"
           "run      simulate the scene; writes history.tsv, summary.tsv (and shapes.tsv,\n"
@@ -81,6 +85,11 @@ static void usage(FILE *f)
           "         the value of KEY in [LO, HI] where the leading pair crosses sigma = 0\n"
           "         (summary.tsv critical_KEY, critical_freq_Hz; --find-all: every one);\n"
           "         default DIR out/NAME-stability[-HASH]\n"
+          "fit      the values of the keys that fit the measured history FILE ('# t COL ...',\n"
+          "         history.tsv's columns, optional sigma_COL), with standard errors, 95 %\n"
+          "         intervals, correlations and a warning where the data cannot separate\n"
+          "         keys (DIR/fit.tsv, fit_corr.tsv, fit_history.tsv; docs/fit.md); default\n"
+          "         DIR out/NAME[-HASH]-fit\n"
           "--force  replace a complete run in DIR; the old files stay until the new run\n"
           "         completes\n"
           "--continue DIR  extend the run in DIR from its checkpoint (only t_end, dt_out and\n"
@@ -384,6 +393,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "collect")) return cmd_collect(argc, argv);
     if (!strcmp(cmd, "sweep-task")) return cmd_sweep_task(argc, argv);
     if (!strcmp(cmd, "stability")) return cmd_stability(argc, argv);
+    if (!strcmp(cmd, "fit")) return cmd_fit(argc, argv);
     int is_run = !strcmp(cmd, "run"), is_params = !strcmp(cmd, "params");
     /* from the start: a signal before the time loop ends the run at its first step, with
      * the partial files of a run interrupted there, instead of killing it unannounced */

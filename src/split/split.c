@@ -387,7 +387,8 @@ static const char *const SHAPE_COLS[] = {"t", "S", "x", "y", "theta"};
 #define SHAPE_MIN 40   /* points a shape row block has at least (nodes + in between) */
 static const char *const PROF_COLS[] = {"t", "z", "nc", "T"};
 
-static void history_row(lce_split *s, lce_table *tb, double dt)
+/* The values of one history row (HIST_COLS) of the accepted state, dt the step taken. */
+static void history_values(const lce_split *s, double dt, double *v_out)
 {
     const lce_params *p = s->p;
     const lce_rod *r = s->rod;
@@ -420,9 +421,31 @@ static void history_row(lce_split *s, lce_table *tb, double dt)
                        r->E_kin, r->E_el, r->E_kin + r->E_el + r->E_grav, r->theta[n],
                        ncm, tm, dep, s->kap_cs[pc], dt, (double)s->last_split_iters,
                        r->E_grav, r->W_light, r->W_diss, r->W_num, r->vy[n]};
+    memcpy(v_out, v, sizeof v);
+}
+
+static void history_row(lce_split *s, lce_table *tb, double dt)
+{
+    double v[NHIST];
+    history_values(s, dt, v);
     lce_table_row(tb, v);
     lce_split_window_record(s);
 }
+
+/* lce_split_run_at: the rows asked for at the times reached (t_ev included them). */
+static void rows_at(lce_split *s, double dt, double eps_t)
+{
+    split_at *a = &s->at;
+    while (a->k < a->n && s->t >= a->t[a->k] - eps_t) {
+        double v[NHIST];
+        history_values(s, dt, v);
+        a->fn(a->ctx, a->k++, v);
+    }
+}
+
+int lce_split_history_ncol(void) { return NHIST; }
+
+const char *lce_split_history_col(int i) { return i >= 0 && i < NHIST ? HIST_COLS[i] : NULL; }
 
 static void shape_rows(const lce_split *s, lce_table *sh, lce_table *pr)
 {
@@ -462,6 +485,7 @@ static int checkpoint(lce_split *s, lce_out *out, lce_table *const *tabs, int nt
 {
     lce_state st;
     lce_ckpt_meta m;
+    if (!out) return LCE_OK;   /* in memory (lce_split_run_at): no folder, no checkpoint */
     memset(&m, 0, sizeof m);
     m.t = s->t;
     for (int i = 0; i < ntab; i++) {
@@ -481,8 +505,8 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     lce_table hist = {0}, shp = {0}, prof = {0};   /* closing an unopened table: no-op */
     lce_table *const tabs[] = {&hist, &shp, &prof};
     int want_shapes = p->dt_shape > 0;
-    int rc = lce_table_open(&hist, out, "history", NHIST, HIST_COLS);
-    if (rc == LCE_OK && want_shapes) {
+    int rc = out ? lce_table_open(&hist, out, "history", NHIST, HIST_COLS) : LCE_OK;
+    if (rc == LCE_OK && want_shapes && out) {
         rc = lce_table_open(&shp, out, "shapes", 5, SHAPE_COLS);
         if (rc == LCE_OK) rc = lce_table_open(&prof, out, "profiles", 4, PROF_COLS);
     }
@@ -501,6 +525,7 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     if (!c->started) {
         history_row(s, &hist, 0.0);
         if (want_shapes) shape_rows(s, &shp, &prof);
+        if (s->at.n) rows_at(s, 0.0, eps_t);
         c->dt_try = dt_restart;
         c->k_out = c->k_shape = 0;
         c->t_out = next_multiple(0.0, p->dt_out, &c->k_out, eps_t);
@@ -515,6 +540,7 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     while (s->t < p->t_end - eps_t) {
         if (stop && *stop) { rc = LCE_EINTR; s->fail_stage = "interrupted"; s->fail_t = s->t; break; }
         double t_ev = fmin(fmin(c->t_out, c->t_shape), fmin(c->t_sw, p->t_end));
+        if (s->at.k < s->at.n) t_ev = fmin(t_ev, s->at.t[s->at.k]);
         double h = fmin(c->dt_try, dt_max), rem = t_ev - s->t;
         int land = 0;
         if (rem <= h * (1.0 + 1e-9)) { h = rem; land = 1; }
@@ -561,6 +587,10 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
         int at_out = s->t >= c->t_out - eps_t;
         if (at_out || at_switch || s->t >= p->t_end) history_row(s, &hist, h);
         if (at_out) c->t_out = next_multiple(s->t, p->dt_out, &c->k_out, eps_t);
+        if (s->at.n) {
+            rows_at(s, h, eps_t);
+            if (s->at.k == s->at.n) break;   /* the last time asked for: done */
+        }
         if (s->t >= c->t_shape - eps_t) {
             shape_rows(s, &shp, &prof);
             c->t_shape = next_multiple(s->t, p->dt_shape, &c->k_shape, eps_t);
@@ -585,6 +615,22 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     if (rc == LCE_OK && (r0 || r1 || r2 || r3)) { rc = LCE_EIO; s->fail_stage = "output"; }
     if (rc == LCE_OK) lce_split_window_finish(s);
     lce_split_decay_finish(s);   /* the bound over the steps taken, whatever ended the run */
+    return rc;
+}
+
+int lce_split_run_at(lce_split *s, const double *times, int n, lce_split_row_fn fn, void *ctx,
+                     volatile sig_atomic_t *stop)
+{
+    const lce_params *p = s->p;
+    const double eps_t = 1e-9 * fmin(p->dt_out, p->dt);
+    if (n < 1 || !times || !fn || s->ctl.started) return LCE_EARG;
+    for (int i = 0; i < n; i++)
+        if (!(times[i] >= 0.0) || times[i] > p->t_end + eps_t || (i && !(times[i] > times[i - 1])))
+            return LCE_EARG;
+    s->at = (split_at){times, n, 0, fn, ctx};
+    int rc = lce_split_run(s, NULL, stop, NULL, NULL);
+    if (rc == LCE_OK && s->at.k < s->at.n) rc = LCE_EARG;   /* cannot happen: t_end is the last event */
+    s->at = (split_at){0};
     return rc;
 }
 

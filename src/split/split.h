@@ -102,6 +102,20 @@ typedef void (*lce_progress_fn)(void *ctx, double t, double t_end, long steps, d
 int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
                   lce_progress_fn progress, void *ctx);
 
+/* The run in memory, for the fit: no folder, no tables, no checkpoint.  The steps land
+ * exactly on each of times[0..n) (increasing, in [0, t_end]) besides the run's own events
+ * (output times, light switches: the same steps a run takes, each cut where a time falls
+ * inside it), and at each fn(ctx, i, row) gets row i with the values of history.tsv's
+ * columns (lce_split_history_col).  The run stops at the last of the times.  Only on a
+ * new solver (not after lce_split_run).  LCE_OK; LCE_EARG (times not increasing or
+ * outside [0, t_end], n < 1, a used solver); a failure of lce_split_run. */
+typedef void (*lce_split_row_fn)(void *ctx, int i, const double *row);
+int lce_split_run_at(lce_split *s, const double *times, int n, lce_split_row_fn fn, void *ctx,
+                     volatile sig_atomic_t *stop);
+/* history.tsv's columns: how many, and the name of column i (NULL outside). */
+int lce_split_history_ncol(void);
+const char *lce_split_history_col(int i);
+
 /* The state as named arrays (lce_state.h: the split's, the time loop's and every
  * stage's), for checkpoints: pointers into s, valid until the next step. */
 void lce_split_state(lce_split *s, lce_state *st);

@@ -25,6 +25,14 @@ typedef struct {
     double ckpt_every;        /* wall time between checkpoints [s] (default 1) */
 } split_ctl;
 
+/* lce_split_run_at's request: the times at which rows go to fn, the next one's index. */
+typedef struct {
+    const double *t;
+    int n, k;
+    lce_split_row_fn fn;
+    void *ctx;
+} split_at;
+
 struct lce_split {
     const lce_params *p;      /* = &pc */
     lce_params pc;            /* the caller's parameters with the chosen discretization */
@@ -61,6 +69,7 @@ struct lce_split {
     int last_split_iters;
     lce_split_stats st;
     split_ctl ctl;
+    split_at at;              /* n = 0 but in lce_split_run_at */
     /* what failed last: stage name, time, residual */
     lce_warnings warn;        /* settings or discretization the user should know about */
     const char *fail_stage;
