@@ -24,6 +24,18 @@ for t in history shapes profiles; do
   tid=$(sed -n '2s/^# run_id\t//p' "$f")
   [ "$tid" = "$id" ] || { say "$f is of run '$tid', $summary of run '$id': not plotting a mixed folder"; exit 1; }
 done
+# a fit folder (lcebeam fit, docs/fit.md): per data column, the data against the model
+# with the residuals below
+if [ -f "$dir/fit_history$sfx" ]; then
+  footer="run $id, $(val scene | sed 's/_/\\_/g'), fit $(val fit_status)"
+  head -1 "$dir/fit_history$sfx" | tr -d '#' | tr '\t' '\n' | sed '/^ *$/d' | awk '{print NR, $1}' |
+  while read -r c name; do
+    case $name in t|*_model|*_resid|*_sigma) continue ;; esac
+    gnuplot -e "run='$dir'; out='$dir/plot_fit_$name.png'; footer='$footer'; col='$name'; c=$c" plots/fit.gp
+    echo "$dir/plot_fit_$name.png"
+  done
+  exit 0
+fi
 [ -f "$dir/history$sfx" ] || { say "$dir: no history$sfx"; exit 2; }
 has() { [ -f "$dir/$1$sfx" ]; }
 nshapes() { if has shapes; then awk -F'\t' '!/^#/ && $1 != last {n++; last = $1} END {print n + 0}' "$dir/shapes$sfx"; else echo 0; fi; }

@@ -142,6 +142,8 @@ static int summary_text(char *buf, size_t len, int argc, char **argv, const lce_
     if (n < 0 || (size_t)n >= len) return -1;
     size_t o = (size_t)n;
     const int K = r->nkey;
+    /* as a run's summary: complete, and the last time the model ran to */
+    lce_fmt_put(buf, len, &o, "status\tcomplete\nt_reached\t%.17g\n", d->t[d->nrow - 1]);
     lce_fmt_put(buf, len, &o, "fit_data\t%s\nfit_keys\t", d->path);
     for (int k = 0; k < K; k++) lce_fmt_put(buf, len, &o, "%s%s", k ? "," : "", lce_params_key(r->key[k]));
     lce_fmt_put(buf, len, &o, "\n");
