@@ -199,6 +199,12 @@ START_TEST(intervals_cover_the_truth)
         free(text);
         ck_assert_msg(r.status == LCE_FIT_CONVERGED, "draw %d: status %s", k, lce_fit_status_word(r.status));
         ck_assert(r.sigma_estimated && r.dof == N - 2);
+        /* log keys: the interval is exp(ln v +- t95(dof) se/v), Student's t as the noise is estimated */
+        for (int j = 0; j < 2; j++)
+            ck_assert_msg(fabs(0.5 * log(r.hi95[j] / r.lo95[j]) - lce_fit_t95(N - 2) * r.se[j] / r.value[j]) <=
+                              1e-9 * lce_fit_t95(N - 2) * r.se[j] / r.value[j],
+                          "draw %d key %d: interval [%g, %g] against t95 %g se %g", k, j, r.lo95[j], r.hi95[j],
+                          lce_fit_t95(N - 2), r.se[j]);
         for (int j = 0; j < 2; j++) {
             inside[j] += r.lo95[j] <= true_v[j] && true_v[j] <= r.hi95[j];
             sum[j] += r.value[j];
