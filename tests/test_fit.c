@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "fit.h"
+#include "lce_alloc.h"
 #include "split.h"
 #include "util_check.h"
 #include "util_scene.h"
@@ -463,6 +464,45 @@ START_TEST(cli_refuses_bad_data_and_writes_a_good_fit)
 }
 END_TEST
 
+/* Every allocation of the fit failing in turn (its own and its runs' first ones): a clean
+ * LCE_ENOMEM, nothing leaked. */
+START_TEST(allocation_failures_unwind)
+{
+    lce_params p;
+    fast_bend(&p, "chemical");
+    double t[5], rows[5 * HIST_NCOL];
+    times_every(0.5, 5, t);
+    truth(&p, t, 5, rows);
+    const char *cols[] = {"tip_y"};
+    const double sd[] = {1e-6};
+    rng_state = 5;
+    char *text = table_text(t, 5, rows, cols, 1, sd, 1);
+    lce_fit_data d;
+    char err[512];
+    int key[LCE_FIT_MAXKEY], nkey;
+    ck_assert(lce_fit_keys(&p, "C_ch", key, &nkey, err, sizeof err) == LCE_OK);
+    const long live0 = lce_alloc_live();
+    int failed = 0;
+    for (long k = 1; k <= 400; k++) {
+        lce_alloc_fail_at(k);
+        int rc = lce_fit_data_parse(&d, "a.tsv", text, strlen(text), &p, err, sizeof err);
+        if (rc == LCE_OK) {
+            lce_fit_result r;
+            lce_fit_opts o = {1, 0, NULL};
+            rc = lce_fit_run(&p, &d, key, nkey, &o, &r, err, sizeof err);
+            if (rc == LCE_OK) lce_fit_result_free(&r);
+            lce_fit_data_free(&d);
+        }
+        ck_assert_msg(rc == LCE_OK || rc == LCE_ENOMEM, "k = %ld: %s", k, lce_strerror(rc));
+        failed += rc == LCE_ENOMEM;
+        ck_assert_msg(lce_alloc_live() == live0, "k = %ld: %ld blocks leaked", k, lce_alloc_live() - live0);
+    }
+    lce_alloc_fail_at(0);
+    ck_assert(failed > 100);
+    free(text);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("fit");
@@ -484,6 +524,7 @@ static Suite *suite(void)
     tcase_add_test(tc, bad_data_refused_with_a_located_message);
     tcase_add_test(tc, bad_keys_refused);
     tcase_add_test(tc, cli_refuses_bad_data_and_writes_a_good_fit);
+    tcase_add_test(tc, allocation_failures_unwind);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -7,7 +7,9 @@
  * lce_free(NULL) does nothing.
  *
  * Test hook (Lua's ltests.c does the same; the library's one piece of global mutable
- * state, for tests only, not thread-safe): lce_alloc_fail_at(k) makes the k-th call of
+ * state, for tests only; its counters are atomic, so solvers on several threads (the
+ * fit's Jacobian) count right, though which thread's call is the k-th is then a matter
+ * of timing): lce_alloc_fail_at(k) makes the k-th call of
  * lce_calloc from now on return NULL (k >= 1; the calls after it succeed again),
  * lce_alloc_fail_at(0) disarms it.  lce_alloc_calls() counts the calls since the last
  * lce_alloc_fail_at, lce_alloc_live() the blocks taken and not yet released (a leak
