@@ -295,17 +295,19 @@ static double estimate_sigma(lm *L, double *sig)
     double change = 0.0;
     for (int c = 0; c < d->ncol; c++) {
         if (d->has_sig[c]) continue;
-        double s2 = 0.0;
+        double s2 = 0.0, ymax = 0.0;
         int n = 0;
         for (int i = 0; i < d->nrow; i++) {
             double y = d->y[(size_t)i * d->ncol + c];
             if (isnan(y)) continue;
             double e = L->rows0[(size_t)i * L->NH + d->col[c]] - y;
             s2 += e * e;
+            ymax = fmax(ymax, fabs(y));
             n++;
         }
         double s = sqrt(s2 / (n * (1.0 - (double)L->K / L->N)));
-        if (!(s > 0)) s = 1e-300;
+        /* data without noise fitted exactly: the rounding of the values, not zero */
+        s = fmax(s, fmax(1e-15 * ymax, 1e-300));
         if (isfinite(sig[c]) && sig[c] > 0) change = fmax(change, fabs(s / sig[c] - 1.0));
         else change = INFINITY;
         sig[c] = s;
@@ -517,13 +519,17 @@ int lce_fit_run(const lce_params *p, const lce_fit_data *d, const int *key, int 
         L.base = f;
         rc = eval_at(&L, x, L.rows0, L.r, &chi2);
     }
+    if (rc == LCE_OK && estimating) {   /* the noise of the answer's own residuals */
+        estimate_sigma(&L, r->sigma_col);
+        weigh(&L);
+    }
     if (rc == LCE_OK && (L.h_J != L.h_cen || status != LCE_FIT_CONVERGED)) {
         /* stopped early: the errors still from a central Jacobian at the last point (2K runs
          * past a spent budget) */
         rc = jacobian(&L, x, L.h_cen, 1);
     }
     if (rc == LCE_OK) {
-        if (estimating) chi2 = resid(&L, L.rows0, L.r);
+        chi2 = resid(&L, L.rows0, L.r);
         r->runs = L.runs;
         r->iters = L.iters;
         r->h_iter = L.h_fwd;
