@@ -221,7 +221,7 @@ int cmd_fit(int argc, char **argv)
     int key[LCE_FIT_MAXKEY], nkey = 0;
     if (lce_fit_keys(&p, a.keys, key, &nkey, err, sizeof err) != LCE_OK) { msg("%s", err); return EXIT_INPUT; }
     int rc = lce_fit_data_read(&d, a.data, &p, err, sizeof err);
-    if (rc != LCE_OK) { msg("%s", err); return rc == LCE_EIO || rc == LCE_ENOMEM ? EXIT_IO : EXIT_INPUT; }
+    if (rc != LCE_OK) { msg("%s", err); return rc == LCE_ENOMEM ? EXIT_IO : EXIT_INPUT; }   /* unreadable: bad input too */
     if (d.nobs <= nkey) {
         msg("%s: %d values cannot determine %d keys", a.data, d.nobs, nkey);
         lce_fit_data_free(&d);
