@@ -56,9 +56,11 @@ lce_split *lce_split_alloc(const lce_params *p, int *rc);
  * LCE_ENOMEM (buf is truncated to fit). */
 int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, char *buf, size_t len);
 /* The a-priori turning bound of a quasi-static clamped-free beam [rad] that n_s is chosen
- * from (-1: no memory for its column), and the tip error model K_p Theta/n_s^p [L] of a method of order p. */
+ * from (-1: no memory for its column), and the tip error model [L] of n_s uniform elements of
+ * a method of order p (4: the closed form, 2: Newton) for p's variant, from the parts of that
+ * bound, the light's grazing and shadow (split_tol.c; -1: no memory). */
 double lce_split_turning(const lce_params *p);
-double lce_split_ns_error(int n_s, int order, double theta);
+double lce_split_ns_error(const lce_params *p, int n_s, int order);
 /* The time-step error model of a quasi-static run with decay = on (0 where it has none):
  * clamped-free KT_TIP theta_ch dt^2 Gamma J (Gamma J + 1/tau) [L], theta_ch the light's
  * part of the turning bound [rad]; clamped-clamped KT_STRESS dt^2 Gamma J (Gamma J + 1/tau)

@@ -28,12 +28,37 @@
 #include "rod.h"
 #include "split_impl.h"
 
-/* Measured (bend, n_z = 32, dt = 0.0125 so the n_s error dominates, against the full
- * model; docs/accuracy.md): e n_s^2 / Theta for Newton (gravity = 9.81: 0.039 at
- * Theta = 1.52 rad), e n_s^4 / Theta for the order-4 closed form (n_s = 2, 3, 4: 2.6e-3,
- * 2.7e-3, 2.8e-3 at Theta = 1.2 rad; order 3.9). */
-#define K2 0.027
-#define K4 0.0023
+/* The tip error of n_s uniform elements [L] (measured on bend, t_end = 16 s, n_z = 6, the
+ * scene's dt, against n_s = 384 so the n_s error alone; the upper envelope over n_s = 4 ..
+ * 96; docs/accuracy.md "n_s under large turning"), from the parts of the turning bound
+ * Theta (light Th_l, the beam's weight Th_g, the tip loads Th_t, tip_angle0):
+ *  order 4 (closed form), the light's angle of incidence smooth along S (cos(theta + alpha)
+ *    keeps its sign): e = K4 Theta^5 / n^4 (e n^4 / Theta^5 at Theta = 0.61, 1.2, 1.5, 1.6
+ *    rad: 0.88e-3, 1.05e-3, 1.45e-3, 1.4e-3; the curvature varies along S on the length
+ *    1/kappa over which the light's incidence turns, so the error goes as (Theta/n)^4
+ *    times Theta);
+ *  order 4 where the incidence can cross zero (the interval alpha +- Theta holds an odd
+ *    multiple of pi/2): the face lit switches at the point where theta + alpha = +-pi/2, a
+ *    kink of the source along S that the sections resolve at second order: e = KG
+ *    Theta^2.65 / n^2 (C_ch = 1.5e-2, 3e-2, 5e-2: Theta 2.3, 4.6, 7.7 rad, e n^2 up to
+ *    0.018, 0.11, 0.43, erratic from n to n by up to 10x below that);
+ *  shadow = on: the shade's edge (possible only where the incidence crosses zero: else the
+ *    beam's projection across the light is monotone) is a jump of the source: e = KSH
+ *    Theta^3 / n^2 (Theta 2.3, 4.6: e n^2 0.034, 0.28; order 2.0 from n = 6 to 48);
+ *  order 2 (Newton: gravity, tip loads): e = (A_L (Th_l + |tip_angle0|) + A_G Th_g + A_T
+ *    Th_t)^2 / n^2, the linear-theta element's error in its per-element turning: light alone
+ *    (rod_solver = newton) e n^2 / Th_l^2 0.019, 0.022 at 1.2, 4.6 rad (the kink included);
+ *    the weight alone 0.076 at 0.29 rad; a tip force alone 0.121 at 0.9 rad, a tip mass's
+ *    weight 0.07; combined (light + tip force, light + tip mass, at C_ch = 8e-3 and 3e-2)
+ *    within 1.6 .. 2.8x below the sum.  Before (e = 0.027 Theta / n^2, fitted on gravity
+ *    alone) the tip force's e n^2 / Theta was 2.7x above it, the grazing closed form's
+ *    (e = 0.0023 Theta / n^4 then) 150x (C_ch = 3e-2: 6 elements "enough", 2.2e-3 L). */
+#define K4 1.6e-3    /* each constant ~10 % above the envelope measured */
+#define KG 2.1e-3
+#define KSH 3.2e-3
+#define A_L 0.16
+#define A_G 0.28
+#define A_T 0.36
 
 static int key_index(const char *name)
 {
@@ -46,6 +71,14 @@ static int on_command_line(const lce_params *p, const char *name)
 {
     int k = key_index(name);
     return k >= 0 && p->line_of[k] < 0;
+}
+
+/* Where a value that is kept came from, for discretization_chosen: only a value set on the
+ * command line binds ("as set"); the scene file's (or the table's) was enough and is kept. */
+static const char *kept(const lce_params *p, const char *name)
+{
+    int k = key_index(name);
+    return k < 0 ? "kept" : p->line_of[k] < 0 ? "as set" : p->line_of[k] > 0 ? "from the scene" : "by default";
 }
 
 /* The largest |spontaneous curvature| (chemical part) of one column under the full J over
@@ -77,21 +110,38 @@ static double kappa_light_max(const lce_params *p, int n_z, double *rate0)
     return km;
 }
 
+/* The parts of the turning bound [rad]: the light's (chemical, into chem the chemical part
+ * alone; thermal), the beam's weight, the tip loads (force and the tip mass's weight),
+ * |tip_angle0|. */
+typedef struct {
+    double chem, light, grav, tip, arc;
+} turn_parts;
+
+static int turning_parts(const lce_params *p, turn_parts *tp)
+{
+    *tp = (turn_parts){0.0, 0.0, 0.0, 0.0, 0.0};
+    if (p->effects != LCE_FX_THERMAL && p->J > 0.0 && p->Gamma > 0.0) {
+        const double k = kappa_light_max(p, p->n_z, NULL);
+        if (k < 0.0) return -1;
+        tp->light = tp->chem = k * p->L * (p->lit_to - p->lit_from);
+    }
+    if (p->effects != LCE_FX_CHEMICAL) tp->light += lce_heat_kappa_th0(p) * p->L * (p->lit_to - p->lit_from);
+    const double EI = p->E * p->w * p->h * p->h * p->h / 12.0, L = p->L;
+    tp->grav = fabs(p->gravity) * p->rho * p->w * p->h * L * L * L / (6.0 * EI);
+    tp->tip = fabs(p->gravity) * p->tip_mass * L * L / (2.0 * EI) + hypot(p->tip_force_x, p->tip_force_y) * L * L / (2.0 * EI);
+    tp->arc = fabs(p->tip_angle0);
+    return 0;
+}
+
+static double parts_sum(const turn_parts *tp) { return tp->light + tp->grav + tp->tip + tp->arc; }
+
 /* The turning bound, and its chemical part (the light's spontaneous curvature) into *chem. */
 static double turning(const lce_params *p, double *chem)
 {
-    double th = 0.0;
-    *chem = 0.0;
-    if (p->effects != LCE_FX_THERMAL && p->J > 0.0 && p->Gamma > 0.0) {
-        const double k = kappa_light_max(p, p->n_z, NULL);
-        if (k < 0.0) return -1.0;
-        th += *chem = k * p->L * (p->lit_to - p->lit_from);
-    }
-    if (p->effects != LCE_FX_CHEMICAL) th += lce_heat_kappa_th0(p) * p->L * (p->lit_to - p->lit_from);
-    const double EI = p->E * p->w * p->h * p->h * p->h / 12.0, L = p->L;
-    th += fabs(p->gravity) * (p->rho * p->w * p->h * L * L * L / 6.0 + p->tip_mass * L * L / 2.0) / EI;
-    th += hypot(p->tip_force_x, p->tip_force_y) * L * L / (2.0 * EI);
-    return th + fabs(p->tip_angle0);
+    turn_parts tp;
+    if (turning_parts(p, &tp) < 0) return -1.0;
+    *chem = tp.chem;
+    return parts_sum(&tp);
 }
 
 double lce_split_turning(const lce_params *p)
@@ -100,17 +150,53 @@ double lce_split_turning(const lce_params *p)
     return turning(p, &chem);
 }
 
-/* The n_s the tip error model asks for: e = K_p Theta / n^p <= tol/2. */
-static int ns_needed(double theta, int order, double tol)
+/* Whether the light's incidence cos(theta + alpha) can cross zero on the beam: theta within
+ * +-Theta, so some odd multiple of pi/2 in [alpha - Theta, alpha + Theta]. */
+static int grazing(const lce_params *p, double theta)
 {
-    const double k = order >= 4 ? K4 : K2;
-    double n = pow(2.0 * k * theta / tol, 1.0 / (order >= 4 ? 4 : 2));
-    return !(n > 1.0) ? 1 : n >= 4096.0 ? 4096 : (int)ceil(n);
+    const double PI = 3.141592653589793;
+    if (!(p->J > 0.0)) return 0;
+    const double lo = (p->alpha - theta) / PI - 0.5, hi = (p->alpha + theta) / PI - 0.5;
+    return floor(hi) >= ceil(lo);
 }
 
-double lce_split_ns_error(int n_s, int order, double theta)
+/* The tip error model [L] of n uniform elements of a method of the given order (above). */
+static double ns_error(const lce_params *p, const turn_parts *tp, double n, int order)
 {
-    return (order >= 4 ? K4 : K2) * theta / pow((double)n_s, order >= 4 ? 4 : 2);
+    const double th = parts_sum(tp);
+    const int graze = grazing(p, th);
+    const int shade = p->shadow && graze && tp->light > 0.0;
+    double e;
+    if (order >= 4) {
+        e = K4 * pow(th, 5.0) / pow(n, 4.0);
+        if (graze) e = fmax(e, KG * pow(th, 2.65) / (n * n));
+    } else {
+        const double a = A_L * (tp->light + tp->arc) + A_G * tp->grav + A_T * tp->tip;
+        e = a * a / (n * n);
+    }
+    if (shade) e = fmax(e, KSH * th * th * th / (n * n));
+    return e;
+}
+
+/* The n_s the tip error model asks for: e <= tol/2 (bisection on the model, monotone in n). */
+static int ns_needed(const lce_params *p, const turn_parts *tp, int order, double tol)
+{
+    if (!(ns_error(p, tp, 1.0, order) > 0.5 * tol)) return 1;
+    if (ns_error(p, tp, 4096.0, order) > 0.5 * tol) return 4096;
+    int lo = 1, hi = 4096;   /* e(lo) > tol/2 >= e(hi) */
+    while (hi - lo > 1) {
+        const int m = (lo + hi) / 2;
+        if (ns_error(p, tp, m, order) > 0.5 * tol) lo = m;
+        else hi = m;
+    }
+    return hi;
+}
+
+double lce_split_ns_error(const lce_params *p, int n_s, int order)
+{
+    turn_parts tp;
+    if (turning_parts(p, &tp) < 0) return -1.0;
+    return ns_error(p, &tp, n_s, order);
 }
 
 static int nz_needed(const lce_params *p, double tol)
@@ -201,7 +287,7 @@ static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, cha
     char why[96];
     snprintf(why, sizeof why, "cis kinetics: Gamma J = %.3g /s, 1/tau = %.2g /s", gj, in->tau > 0.0 ? 1.0 / in->tau : 0.0);
     if (on_command_line(in, "dt") || in->dt <= need) {
-        lce_fmt_put(buf, len, o, "; dt %g s as set (needs <= %.2g s: %s)", in->dt, need, why);
+        lce_fmt_put(buf, len, o, "; dt %g s %s (needs <= %.2g s: %s)", in->dt, kept(in, "dt"), need, why);
         if (in->dt > need && w)
             lce_warn_add(w, "dt = %g s is coarse for the cis kinetics (Gamma J = %.3g /s, decay = on): expect "
                             "up to ~%.0e %s (tol = %g); set dt <= %.2g s",
@@ -316,15 +402,15 @@ static int choose_vib(const lce_params *in, lce_params *out, lce_warnings *w, ch
     int nsn;
     lce_split_vib_needs(out, amp, &dtn, &nsn);
     const int order = lce_rod_default_order(out);
-    double th = turning(out, &(double){0.0});
-    if (th < 0.0) return LCE_ENOMEM;
-    const int nsq = ns_needed(th, order, in->tol);
+    turn_parts tp;
+    if (turning_parts(out, &tp) < 0) return LCE_ENOMEM;
+    const int nsq = ns_needed(out, &tp, order, in->tol);
     if (nsq > nsn) nsn = nsq;
     if ((double)nsn * out->n_z > 4e6) nsn = (int)(4e6 / out->n_z);
     const double f1 = lce_split_omega1(out) / 6.283185307179586;
     lce_fmt_put(buf, len, o, "; vibration ~%.2g L at %.4g Hz over %g s", amp, f1, in->t_end);
     if (on_command_line(in, "n_s") || in->n_s >= nsn)
-        lce_fmt_put(buf, len, o, "; n_s %d as set (needs %d)", in->n_s, nsn);
+        lce_fmt_put(buf, len, o, "; n_s %d %s (needs %d)", in->n_s, kept(in, "n_s"), nsn);
     else {
         out->n_s = nsn;
         lce_fmt_put(buf, len, o, "; n_s %d -> %d (its share of the phase)", in->n_s, nsn);
@@ -334,7 +420,7 @@ static int choose_vib(const lce_params *in, lce_params *out, lce_warnings *w, ch
         }
     }
     if (on_command_line(in, "dt") || in->dt <= dtn)
-        lce_fmt_put(buf, len, o, "; dt %g s as set (needs <= %.2g s)", in->dt, dtn);
+        lce_fmt_put(buf, len, o, "; dt %g s %s (needs <= %.2g s)", in->dt, kept(in, "dt"), dtn);
     else {
         out->dt = dtn;
         lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (its share)", in->dt, dtn);
@@ -374,7 +460,7 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
     const int nzn = nz_needed(in, in->tol);
     snprintf(why, sizeof why, "h/d = %.3g", in->h / in->d);
     if (on_command_line(in, "n_z") || in->n_z >= nzn)
-        lce_fmt_put(buf, len, &o, "n_z %d as set (needs %d: %s)", in->n_z, nzn, why);
+        lce_fmt_put(buf, len, &o, "n_z %d %s (needs %d: %s)", in->n_z, kept(in, "n_z"), nzn, why);
     else {
         out->n_z = nzn;
         lce_fmt_put(buf, len, &o, "n_z %d -> %d (%s)", in->n_z, nzn, why);
@@ -383,21 +469,24 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
     if (lce_split_vib_applies(in) && in->adapt) return choose_vib(in, out, w, buf, len, &o);
     /* n_s: quasi-static clamped-free on a uniform mesh, from the method's order */
     if (in->inertia || in->bc != LCE_BC_CLAMPED_FREE || in->mesh_grade != 1.0) {
-        lce_fmt_put(buf, len, &o, "; n_s %d as set (no error model: %s)", in->n_s,
+        lce_fmt_put(buf, len, &o, "; n_s %d %s (no error model: %s)", in->n_s, kept(in, "n_s"),
              in->inertia ? "dynamics" : in->bc != LCE_BC_CLAMPED_FREE ? "clamped-clamped" : "graded mesh");
     } else {
         const int order = lce_rod_default_order(out);
-        const double th = turning(out, &theta_ch);
-        if (th < 0.0) return LCE_ENOMEM;
-        int nsn = ns_needed(th, order, in->tol);
+        turn_parts tp;
+        if (turning_parts(out, &tp) < 0) return LCE_ENOMEM;
+        const double th = parts_sum(&tp);
+        theta_ch = tp.chem;
+        int nsn = ns_needed(out, &tp, order, in->tol);
         if ((double)nsn * out->n_z > 4e6) nsn = (int)(4e6 / out->n_z);
-        snprintf(why, sizeof why, "order %d, turning ~%.2g rad", order, th);
+        snprintf(why, sizeof why, "order %d, turning ~%.2g rad%s", order, th,
+                 !grazing(out, th) ? "" : out->shadow ? ", grazing light, shadow" : ", grazing light");
         if (on_command_line(in, "n_s") || in->n_s >= nsn) {
-            lce_fmt_put(buf, len, &o, "; n_s %d as set (needs %d: %s)", in->n_s, nsn, why);
+            lce_fmt_put(buf, len, &o, "; n_s %d %s (needs %d: %s)", in->n_s, kept(in, "n_s"), nsn, why);
             if (in->n_s < nsn && w)
                 lce_warn_add(w, "n_s = %d is coarse for the rod's order-%d method under a turning of ~%.2g "
                                 "rad: expect ~%.0e L on the tip (tol = %g); set n_s >= %d",
-                             in->n_s, order, th, lce_split_ns_error(in->n_s, order, th), in->tol, nsn);
+                             in->n_s, order, th, ns_error(out, &tp, in->n_s, order), in->tol, nsn);
         } else {
             out->n_s = nsn;
             lce_fmt_put(buf, len, &o, "; n_s %d -> %d (%s)", in->n_s, nsn, why);

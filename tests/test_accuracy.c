@@ -267,9 +267,10 @@ static void variant(const char *kv, int ns_want, int nz_want, double measured, d
 START_TEST(gravity_refines_the_newton_fallback)
 {
     /* gravity: Newton (2nd order) replaces the order-4 closed form; n_s from its order and
-     * the turning bound (1.52 rad): 29 elements, one cross-section each (quad_s 2 -> 1).
-     * Measured 3.9e-5 L (6 elements, two sections: 1.1e-3). */
-    variant("gravity=9.81", 29, 6, 3.9e-5, 1.1e-3);
+     * the turning bound's parts (light 1.2 rad, the weight 0.32 rad: (0.16 x 1.2 + 0.28 x
+     * 0.32)^2 / n_s^2): 40 elements, one cross-section each (quad_s 2 -> 1).  Measured
+     * 2.9e-5 L (at 29, the earlier model's choice, 3.9e-5; 6 elements, two sections: 1.1e-3). */
+    variant("gravity=9.81", 40, 6, 2.9e-5, 1.1e-3);
 }
 END_TEST
 
@@ -285,17 +286,18 @@ END_TEST
 START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
 {
     /* n_s set on the command line is taken as it is; the warning quotes the error model
-     * K2 Theta/n_s^2 (1.14e-3 L at 6 elements) and names the n_s that meets tol.  Against
-     * the full model (the scene's two sections kept with n_s): measured 1.10e-3 L, within
-     * a factor 2 of what is said. */
+     * (Newton: (A_L Th_l + A_G Th_g)^2 / n_s^2, 2.2e-3 L at 6 elements) and names the n_s
+     * that meets tol.  Against the full model (the scene's two sections kept with n_s):
+     * measured 1.10e-3 L, below what is said (the model is an upper envelope) and within
+     * 5x of it. */
     const char *const var[] = {"gravity=9.81", "n_s=6", NULL};
     lce_split *s = NULL;
     run_hist("bend", var, &HA, &s);
     const lce_warnings *w = lce_split_warnings(s);
     int warned = 0;
-    for (int i = 0; i < w->n; i++) warned |= strstr(w->msg[i], "n_s = 6 is coarse") && strstr(w->msg[i], "n_s >= 29");
+    for (int i = 0; i < w->n; i++) warned |= strstr(w->msg[i], "n_s = 6 is coarse") && strstr(w->msg[i], "n_s >= 40");
     ck_assert_int_eq(lce_split_params(s)->n_s, 6);
-    const double th = lce_split_turning(lce_split_params(s)), said = lce_split_ns_error(6, 2, th);
+    const double th = lce_split_turning(lce_split_params(s)), said = lce_split_ns_error(lce_split_params(s), 6, 2);
     lce_split_free(s);
     ck_assert_msg(warned, "no n_s warning");
     const char *full[16];
@@ -307,8 +309,54 @@ START_TEST(a_coarse_n_s_set_on_the_command_line_is_said)
     double e = tip_diff(&HA, &HB, 5e-3, NULL);
     fprintf(stderr, "bend gravity=9.81 n_s=6 (set): warned, said %.3e L (turning %.3f rad), measured %.3e L\n",
             said, th, e);
-    ck_assert_double_le(e, 2.0 * said);
-    ck_assert_double_ge(e, 0.5 * said);
+    ck_assert_double_le(e, said);
+    ck_assert_double_ge(e, said / 5.0);
+}
+END_TEST
+
+/* tol's n_s where the beam curls (issue 21 item 5): for each kind of variant, the accuracy
+ * delivered at tol's choice against the same variant refined to 384 elements (the n_s error
+ * alone: dt and n_z are 4e-8 L there), and the error model against the error measured at a
+ * coarse n_s set on the command line (an upper envelope: within 1x .. 5x above it). */
+START_TEST(tol_holds_under_large_turning_shade_and_tip_loads)
+{
+    static const struct {
+        const char *what, *kv[5];
+        int probe, order;
+    } c[] = {
+        {"shipped bend, smooth incidence", {"t_end=8", NULL}, 4, 4},
+        {"C_ch = 3e-2, grazing", {"C_ch=3e-2", "t_end=16", NULL}, 6, 4},
+        {"C_ch = 1.5e-2, shadow", {"C_ch=1.5e-2", "shadow=on", "t_end=6", NULL}, 6, 4},
+        {"tip force", {"tip_force_y=-3e-6", "t_end=4", NULL}, 8, 2},
+        {"tip mass", {"tip_mass=3e-7", "gravity=9.81", "t_end=4", NULL}, 8, 2},
+    };
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        const char *v[8];
+        int k = 0;
+        for (; c[i].kv[k]; k++) v[k] = c[i].kv[k];
+        lce_split *s = NULL;
+        v[k] = NULL;
+        run_hist("bend", v, &HA, &s);
+        const int ns = lce_split_params(s)->n_s;
+        lce_split_free(s);
+        v[k] = "n_s=384";
+        v[k + 1] = NULL;
+        static hist_t ref;
+        run_hist("bend", v, &ref, NULL);
+        const double e = tip_diff(&HA, &ref, 5e-3, NULL);
+        char probe[32];
+        snprintf(probe, sizeof probe, "n_s=%d", c[i].probe);
+        v[k] = probe;
+        run_hist("bend", v, &HB, &s);
+        const double said = lce_split_ns_error(lce_split_params(s), c[i].probe, c[i].order);
+        lce_split_free(s);
+        const double ep = tip_diff(&HB, &ref, 5e-3, NULL);
+        fprintf(stderr, "bend %s: n_s %d chosen, tip %.3e L from n_s = 384; at n_s = %d said %.3e, measured %.3e L\n",
+                c[i].what, ns, e, c[i].probe, said, ep);
+        ck_assert_double_le(e, 1e-4);
+        ck_assert_double_le(ep, said);
+        ck_assert_double_ge(ep, said / 5.0);
+    }
 }
 END_TEST
 
@@ -418,7 +466,7 @@ START_TEST(the_scene_defaults_keep_their_step)
         ck_assert_double_eq(q.dt, dt[i]);
         ck_assert_double_eq(q.rtol, p.rtol);
         ck_assert_int_eq(w.n, 0);
-        ck_assert_ptr_nonnull(strstr(buf, i < 2 ? "dt 0.05 s as set" : "dynamics"));
+        ck_assert_ptr_nonnull(strstr(buf, i < 2 ? "dt 0.05 s from the scene" : "dynamics"));
     }
 }
 END_TEST
@@ -619,5 +667,9 @@ int main(void)
     tcase_add_test(tc, the_scene_defaults_keep_their_step);
     tcase_add_test(tc, the_heat_stage_keeps_tol_at_photostress_j1000);
     suite_add_tcase(su, tc);
+    TCase *tt = tcase_create("tol turning");   /* CK_RUN_CASE="tol turning": ~5 s */
+    tcase_set_timeout(tt, 120);
+    tcase_add_test(tt, tol_holds_under_large_turning_shade_and_tip_loads);
+    suite_add_tcase(su, tt);
     return check_run(su);
 }
