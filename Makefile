@@ -44,7 +44,7 @@ CASE    ?= bend
 ARGS    ?=
 VERSION := $(shell cat VERSION)
 
-.PHONY: all deps deps-plots deps-sweep deps-bench run test asan bench bench-variants bench-scipy plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
+.PHONY: all deps deps-plots deps-sweep deps-bench run test asan bench bench-variants bench-scipy plots plot check-figures docs dist fuzz clean regress-full regress-update mutants tests FORCE
 all: $(BIN)
 
 # Install what a fresh Debian lacks: .ci/deps.sh asks dpkg-query for each package and,
@@ -157,6 +157,13 @@ bench-scipy: $(BIN)
 # The paper's figures from fresh default runs in $(BUILD)/paper (never from out/).
 plots: $(BIN) | deps-plots
 	./plots/make_plots.sh $(BIN) $(BUILD)/paper
+
+# The committed figures are what the code makes: the runs of make_plots.sh redone in
+# $(BUILD)/check-figures, their tables against plots/figures.sha256 (written by make plots
+# with the figures) and the headline table against data/headline.md (~40 s of CPU: run by
+# .ci/run, not by make test).  No gnuplot needed: PNG bytes are not compared.
+check-figures: $(BIN)
+	OPENBLAS_NUM_THREADS=1 ./plots/check_figures.sh $(BIN) $(BUILD)/check-figures
 
 # The figures that fit one run folder, into it: make plot RUN=out/bend
 plot: | deps-plots

@@ -4,9 +4,10 @@
 # tip at 3 s for each bend variant, oscillation frequency and steady amplitude, the limit
 # cycle of oscill_sustained from both starts (from their cycles.tsv).  Writes
 # data/headline.md.
-# usage: plots/headline.sh DIR
+# usage: plots/headline.sh DIR [OUT]      (OUT: instead of data/headline.md)
 set -eu
 P=${1:-build/paper}
+OUT=${2:-data/headline.md}
 {
 echo "| run | quantity | value |"
 echo "|---|---|---|"
@@ -37,5 +38,5 @@ for v in oscill_sustained oscill_sustained_03; do
     printf "| %s | limit cycle (last %d cycles): frequency; tip amplitude | %.4f Hz; %.4f mm |\n", v, k, k/p, a/k*1e3;
     printf "| %s | light work, dissipation per cycle (last %d) | %.2f pJ, %.2f pJ |\n", v, k, l/k*1e12, d/k*1e12 }' $P/$v/cycles.tsv
 done
-} > data/headline.md
-cat data/headline.md
+} > "$OUT"
+cat "$OUT"

@@ -6,9 +6,14 @@
 # bytes), so the committed figures and data/headline.md change only when the defaults
 # (or the figure scripts) do.
 # usage: plots/make_plots.sh BIN DIR      (from the project root; `make plots` does this)
+# FIGURES=0: the runs and their tables only, no figure, headline or record written
+# (plots/check_figures.sh, `make check-figures`).  Otherwise the tables' digests go to
+# plots/figures.sha256 with the figures: the check compares a fresh set with that record
+# (PNG bytes depend on gnuplot's version; the tables the figures draw do not).
 set -eu
 bin=${1:-bin/lcebeam}
 P=${2:-build/paper}
+FIGURES=${FIGURES:-1}
 mkdir -p "$P"
 run() { # name scene settings...
   name=$1; scene=$2; shift 2
@@ -29,6 +34,7 @@ run oscill_sustained oscill_sustained           # the limit cycle, and from a se
 run oscill_sustained_03 oscill_sustained --set tip_angle0=-0.3
 ./plots/sustained_cycles.sh "$P/oscill_sustained"
 ./plots/sustained_cycles.sh "$P/oscill_sustained_03"
+[ "$FIGURES" = 0 ] && exit 0
 fig() { # script run image
   gnuplot -e "run='$P/$2'; out='plots/$3'" "plots/$1.gp"
   echo "plots/$3"
@@ -54,3 +60,5 @@ fig sustained_shapes oscill_sustained sustained_shapes.png
 fig anim bend bend_shapes.gif
 fig anim oscill_anim oscill_shapes.gif
 ./plots/headline.sh "$P"
+./plots/check_figures.sh --digest "$P" > plots/figures.sha256
+echo plots/figures.sha256
