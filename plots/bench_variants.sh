@@ -77,6 +77,26 @@ variants | while IFS='|' read scene var; do
     set -- nan nan failed; e="nan nan nan"
   fi
   wall=$1; steps=$3
+  # inertia = on: tol's choice (bend: 290 elements, 3.5e-5 s) is finer than the dynamic
+  # reference (96, 1.25e-4 s: plots/bench_lib.sh), against which the row measured the
+  # reference's error (1.6e-4 L, FAIL).  A reference finer than the choice would cost
+  # ~2x the run (1276 s at 1.5x, docs/bench.md); instead Richardson on the run itself:
+  # the same variant at half the resolution (n_s/2, twice the step ceiling: a quarter of
+  # the run's cost; the phase drift, which dominates, is second order in both), and the
+  # run's error taken as |run - half|/3.  The full-model reference's error stays in the
+  # ref_ columns.
+  rich=0
+  if [ "$(param $scene inertia $var)" = on ] && [ "$k" = tip ] && [ -f $d/summary.tsv ]; then
+    rns=$(awk -F'\t' '$1=="n_s"{print $2}' $d/summary.tsv); rdt=$(awk -F'\t' '$1=="dt"{print $2}' $d/summary.tsv)
+    if awk -v n="$rns" -v t="$rdt" 'BEGIN { exit !(n > 96 || t < 1.25e-4) }'; then
+      rdt2=$(awk -v t="$rdt" 'BEGIN { printf "%.6g", 2 * t }')
+      # shellcheck disable=SC2086
+      if run_once $scene $OUT/v${i}_half $var n_s=$(( (rns + 1) / 2 )) dt=$rdt2 > /dev/null; then
+        e=$(errors $k $d $OUT/v${i}_half | awk '{ for (j = 1; j <= NF; j++) printf "%s%s", ($j == "-" || $j == "nan") ? $j : sprintf("%.6e", $j / 3), (j < NF ? " " : "\n") }')
+        rich=1
+      fi
+    fi
+  fi
   # decay = off's own error: the decay = off run against the decay = on run
   dec=$(param $scene decay $var)
   if [ "$dec" = on ]; then flip=off; else flip=on; fi
@@ -86,7 +106,7 @@ variants | while IFS='|' read scene var; do
   ns=$(awk -F'\t' '$1=="n_s"{print $2}' $d/summary.tsv 2>/dev/null || true)
   nz=$(awk -F'\t' '$1=="n_z"{print $2}' $d/summary.tsv 2>/dev/null || true)
   nw=$(awk -F'\t' '$1=="warnings" && $2 != "" && $2 != "none" {print $2}' $d/summary.tsv 2>/dev/null | sed 's/\t/ /g' || true)
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $scene "$var" "$(shortcuts $d 2>/dev/null || echo -)" "$ns" "$nz" "$steps" "$wall" \
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $scene "$var" "$(shortcuts $d 2>/dev/null || echo -)$([ $rich = 1 ] && echo ' [e: Richardson, run vs half]')" "$ns" "$nz" "$steps" "$wall" \
     "$(echo $e | tr ' ' '\t')" "$(verdict $k "$e")" "$dec" "$(echo $ed | tr ' ' '\t')" "$(verdict $k "$ed")" \
     "$(referr $k $c | tr ' ' '\t')	${nw:--}" >> $TSV
 done
