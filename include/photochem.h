@@ -50,6 +50,9 @@ int lce_photo_step(lce_photo *ph, double dt, const double *Jsurf0, const signed 
 
 /* Accept the step: nc0 <- nc. */
 void lce_photo_accept(lce_photo *ph);
+/* The kinetics' actual rate over the pending step: max over every layer of |nc - nc0| / dt
+ * [1/s] (call before lce_photo_accept). */
+double lce_photo_max_rate(const lce_photo *ph, double dt);
 
 /* The arrays carried from step to step (lce_state.h): n_c and the exact update's cache,
  * the last step's J, H, H1.  Pointers into ph; list them again after each step. */

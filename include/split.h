@@ -66,6 +66,10 @@ double lce_split_ns_error(const lce_params *p, int n_s, int order);
  * part of the turning bound [rad]; clamped-clamped KT_STRESS dt^2 Gamma J (Gamma J + 1/tau)
  * [of the saturation stress]. */
 double lce_split_dt_error(const lce_params *p, double dt, double theta_ch);
+/* The quasi-static step ceiling after a step whose kinetics moved n_c at most at rate
+ * [1/s] (split_tol.c): dt_base/sqrt(3) (Gamma J / rate)^(1/3), within [dt_base/sqrt(3),
+ * cap]; dt_base is tol's fixed ceiling, cap the scene's dt. */
+double lce_split_dt_follow(const lce_params *p, double dt_base, double rate, double cap);
 /* The heat stage's CN substep bound x_sub (heat.h) from p->tol: the measured stress error
  * KH_STRESS x_sub^2 [of the saturation] within tol/4 (split_tol.c); 0 (none) for tol = 0. */
 double lce_split_heat_xsub(const lce_params *p);

@@ -310,6 +310,14 @@ void lce_photo_accept(lce_photo *ph)
     /* decay = on keeps no cache: the stale tags make step_exact refresh it if needed. */
 }
 
+double lce_photo_max_rate(const lce_photo *ph, double dt)
+{
+    const size_t n = (size_t)ph->n_cs * (size_t)ph->n_z;
+    double m = 0.0;
+    for (size_t k = 0; k < n; k++) m = fmax(m, fabs(ph->nc[k] - ph->nc0[k]));
+    return dt > 0.0 ? m / dt : 0.0;
+}
+
 /* Strain moments, eqs. (10)-(11).  The first moment M = int z eps dz from layer averages
  * (layer j on [-h/2 + j dz, -h/2 + (j+1) dz]), by parts with F(z) = int_{-h/2}^z eps, which
  * the averages give exactly at the interfaces (F_k = dz sum_{j<k} eps_j):

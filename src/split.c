@@ -125,6 +125,9 @@ lce_split *lce_split_alloc(const lce_params *p, int *rc)
         lce_free(s);
         return NULL;
     }
+    /* tol lowered a quasi-static run's dt for the cis kinetics: the ceiling may grow back
+     * to the scene's dt as the kinetics slow (lce_split_dt_follow) */
+    s->dt_cap = (!p->inertia && p->adapt && s->pc.dt < p->dt) ? p->dt : 0.0;
     s->p = p = &s->pc;
     lce_params_warnings(p, &s->warn);
     const int n = s->n_s = p->n_s;
@@ -498,6 +501,7 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     const double dt_restart = p->adapt ? fmax(p->dt_min, 1e-2 * dt_max) : dt_max;
     const double eps_t = 1e-9 * fmin(p->dt_out, dt_max);
     split_ctl *c = &s->ctl;
+    s->dt_ceil = dt_max;
     if (!c->started) {
         history_row(s, &hist, 0.0);
         if (want_shapes) shape_rows(s, &shp, &prof);
@@ -515,7 +519,7 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     while (s->t < p->t_end - eps_t) {
         if (stop && *stop) { rc = LCE_EINTR; s->fail_stage = "interrupted"; s->fail_t = s->t; break; }
         double t_ev = fmin(fmin(c->t_out, c->t_shape), fmin(c->t_sw, p->t_end));
-        double h = fmin(c->dt_try, dt_max), rem = t_ev - s->t;
+        double h = fmin(c->dt_try, s->dt_ceil), rem = t_ev - s->t;
         int land = 0;
         if (rem <= h * (1.0 + 1e-9)) { h = rem; land = 1; }
         else if (rem < 2.0 * h) h = 0.5 * rem;
@@ -545,6 +549,7 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
             rc = LCE_OK;
             continue;
         }
+        if (s->dt_cap > 0.0) s->dt_ceil = lce_split_dt_follow(p, dt_max, lce_photo_max_rate(s->ph, h), s->dt_cap);
         lce_split_accept(s, h);
         if (land) s->t = t_ev;
         if (!p->adapt) c->dt_try = fmin(dt_max, 2.0 * c->dt_try); /* back to dt after a rejection */

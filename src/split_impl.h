@@ -61,6 +61,11 @@ struct lce_split {
     int last_split_iters;
     lce_split_stats st;
     split_ctl ctl;
+    /* the quasi-static step ceiling that follows the kinetics (issue 21 item 3): dt_cap >
+     * 0 (the scene's dt) where tol lowered dt for the cis kinetics with adapt = on; dt_ceil
+     * the ceiling now (from the last step's rate; not in a checkpoint: a continued run
+     * starts again from the fixed ceiling, the safe side) */
+    double dt_cap, dt_ceil;
     /* what failed last: stage name, time, residual */
     lce_warnings warn;        /* settings or discretization the user should know about */
     const char *fail_stage;

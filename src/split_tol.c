@@ -15,7 +15,9 @@
  * (unless set on the command line): the same order at half the cross-sections.
  * dt (quasi-static, decay = on): the largest step the cis update's measured second-order
  * error model allows (choose_dt below); same policy: the scene's dt is a ceiling lowered
- * where the variant needs it, a dt set on the command line is taken (a warning if coarse).
+ * where the variant needs it, a dt set on the command line is taken (a warning if coarse);
+ * with adapt = on the ceiling then follows the kinetics' actual rate and grows back toward
+ * the scene's dt once the beam has saturated (lce_split_dt_follow, called by split.c).
  * Dynamics (inertia = on, adapt = on, clamped-free, uniform mesh): n_s and the dt ceiling
  * from the first mode's phase drift over the run (choose_vib below). */
 #include <math.h>
@@ -73,13 +75,10 @@ static int on_command_line(const lce_params *p, const char *name)
     return k >= 0 && p->line_of[k] < 0;
 }
 
-/* Where a value that is kept came from, for discretization_chosen: only a value set on the
- * command line binds ("as set"); the scene file's (or the table's) was enough and is kept. */
-static const char *kept(const lce_params *p, const char *name)
-{
-    int k = key_index(name);
-    return k < 0 ? "kept" : p->line_of[k] < 0 ? "as set" : p->line_of[k] > 0 ? "from the scene" : "by default";
-}
+/* A value kept, for discretization_chosen: "kept" where it is enough (a scene file's value,
+ * or the table's, is a floor the choice did not need to raise); "as set on the command
+ * line" where it is coarser than the model asks (only a command-line value binds). */
+static const char *kept(int coarse) { return coarse ? "as set on the command line" : "kept"; }
 
 /* The largest |spontaneous curvature| (chemical part) of one column under the full J over
  * t_end: steps growing geometrically from 1e-6 t_end (with decay = off n_c depends on the
@@ -236,16 +235,48 @@ static int nz_needed(const lce_params *p, double tol)
 /* Gamma J (Gamma J + 1/tau) [1/s^2], 0 where the ceiling does not apply. */
 static double kinetic_rate2(const lce_params *p)
 {
-    if (!p->decay || p->inertia || p->effects == LCE_FX_THERMAL || !(p->J > 0.0) || !(p->Gamma > 0.0))
+    /* effects = thermal bends a free tip by the heat alone (no light's curvature to err
+     * on); clamped-clamped its stress follows the heat source, which follows n_c (below) */
+    if (!p->decay || p->inertia || (p->effects == LCE_FX_THERMAL && p->bc == LCE_BC_CLAMPED_FREE) ||
+        !(p->J > 0.0) || !(p->Gamma > 0.0))
         return 0.0;
     const double gj = p->Gamma * p->J;
     return gj * (gj + (p->tau > 0.0 ? 1.0 / p->tau : 0.0));
 }
 
+/* The coupling term (issue 21 item 3): the heat source zeta J (1 - n_c) of eq. (4) follows
+ * the bleaching at the same rates, and with it the mean temperature and the thermal
+ * stress; KT_STRESS, measured with effects = chemical, does not hold it, nor did the heat
+ * stage's own bound (a constant source).  Measured on photostress, effects = thermal,
+ * fixed steps against dt = 2.5e-5 s (n_z = 32), of the saturation stress:
+ * e/(dt^2 (Gamma J)^2) = 0.013 at J = 400 (dt = 0.05 .. 0.0125), 0.042, 0.045 at J = 4e4
+ * (dt = 4e-3, 2e-3), 0.052, 0.054 at J = 1e5; effects = both at tol's old ceiling
+ * (J = 4e4, dt 1.9e-3 s): 3.1e-4 against tol = 1e-4, with no warning. */
+#define KT_HEAT 0.06
+
 double lce_split_dt_error(const lce_params *p, double dt, double theta_ch)
 {
-    const double k = p->bc == LCE_BC_CLAMPED_FREE ? KT_TIP * theta_ch : KT_STRESS;
+    const double k = p->bc == LCE_BC_CLAMPED_FREE ? KT_TIP * theta_ch
+                   : (p->effects == LCE_FX_CHEMICAL ? 0.0 : KT_HEAT) + (p->effects == LCE_FX_THERMAL ? 0.0 : KT_STRESS);
     return k * dt * dt * kinetic_rate2(p);
+}
+
+/* The ceiling after a step whose kinetics moved n_c at most at `rate` [1/s] (issue 21 item
+ * 3): the model above takes the rate at its largest, Gamma J (an unbleached layer under
+ * the full J); once the beam has saturated the layers move far slower and the step can
+ * grow.  The error the update leaves per unit time goes with dt^2 times the forcing's
+ * second derivative, ~ dt^2 lambda^2 rate (lambda = Gamma J + 1/tau); with dt = dt_base
+ * (Gamma J / rate)^(1/3) it goes with rate^(1/3), whose integral over the bleaching's
+ * exponential decay is 3x that of the fixed ceiling's, and the fixed ceiling's budget is
+ * tol/2: so dt_base is taken 3^(1/2) below the fixed ceiling while the rate is at its
+ * largest, and is at most cap (the scene's dt), at least dt_base. */
+double lce_split_dt_follow(const lce_params *p, double dt_base, double rate, double cap)
+{
+    const double gj = p->Gamma * p->J;
+    if (!(gj > 0.0)) return cap;
+    const double base = dt_base / sqrt(3.0);
+    if (!(rate > 0.0)) return cap;
+    return fmin(cap, fmax(base, base * cbrt(gj / rate)));
 }
 
 /* The heat stage's CN substeps (heat.h lce_heat_set_substep).  CN's error on the slowest,
@@ -287,14 +318,15 @@ static int choose_dt(const lce_params *in, lce_params *out, lce_warnings *w, cha
     char why[96];
     snprintf(why, sizeof why, "cis kinetics: Gamma J = %.3g /s, 1/tau = %.2g /s", gj, in->tau > 0.0 ? 1.0 / in->tau : 0.0);
     if (on_command_line(in, "dt") || in->dt <= need) {
-        lce_fmt_put(buf, len, o, "; dt %g s %s (needs <= %.2g s: %s)", in->dt, kept(in, "dt"), need, why);
+        lce_fmt_put(buf, len, o, "; dt %g s %s (needs <= %.2g s: %s)", in->dt, kept(in->dt > need), need, why);
         if (in->dt > need && w)
             lce_warn_add(w, "dt = %g s is coarse for the cis kinetics (Gamma J = %.3g /s, decay = on): expect "
                             "up to ~%.0e %s (tol = %g); set dt <= %.2g s",
                          in->dt, gj, lce_split_dt_error(in, in->dt, theta_ch), unit, in->tol, need);
     } else {
         out->dt = need;
-        lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (%s)", in->dt, need, why);
+        lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (%s%s)", in->dt, need, why,
+                    in->adapt ? "; the ceiling then follows the kinetics' rate, up to the scene's dt" : "");
     }
     return LCE_OK;
 }
@@ -410,7 +442,7 @@ static int choose_vib(const lce_params *in, lce_params *out, lce_warnings *w, ch
     const double f1 = lce_split_omega1(out) / 6.283185307179586;
     lce_fmt_put(buf, len, o, "; vibration ~%.2g L at %.4g Hz over %g s", amp, f1, in->t_end);
     if (on_command_line(in, "n_s") || in->n_s >= nsn)
-        lce_fmt_put(buf, len, o, "; n_s %d %s (needs %d)", in->n_s, kept(in, "n_s"), nsn);
+        lce_fmt_put(buf, len, o, "; n_s %d %s (needs %d)", in->n_s, kept(in->n_s < nsn), nsn);
     else {
         out->n_s = nsn;
         lce_fmt_put(buf, len, o, "; n_s %d -> %d (its share of the phase)", in->n_s, nsn);
@@ -420,7 +452,7 @@ static int choose_vib(const lce_params *in, lce_params *out, lce_warnings *w, ch
         }
     }
     if (on_command_line(in, "dt") || in->dt <= dtn)
-        lce_fmt_put(buf, len, o, "; dt %g s %s (needs <= %.2g s)", in->dt, kept(in, "dt"), dtn);
+        lce_fmt_put(buf, len, o, "; dt %g s %s (needs <= %.2g s)", in->dt, kept(in->dt > dtn), dtn);
     else {
         out->dt = dtn;
         lce_fmt_put(buf, len, o, "; dt %g -> %.2g s (its share)", in->dt, dtn);
@@ -460,7 +492,7 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
     const int nzn = nz_needed(in, in->tol);
     snprintf(why, sizeof why, "h/d = %.3g", in->h / in->d);
     if (on_command_line(in, "n_z") || in->n_z >= nzn)
-        lce_fmt_put(buf, len, &o, "n_z %d %s (needs %d: %s)", in->n_z, kept(in, "n_z"), nzn, why);
+        lce_fmt_put(buf, len, &o, "n_z %d %s (needs %d: %s)", in->n_z, kept(in->n_z < nzn), nzn, why);
     else {
         out->n_z = nzn;
         lce_fmt_put(buf, len, &o, "n_z %d -> %d (%s)", in->n_z, nzn, why);
@@ -469,7 +501,7 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
     if (lce_split_vib_applies(in) && in->adapt) return choose_vib(in, out, w, buf, len, &o);
     /* n_s: quasi-static clamped-free on a uniform mesh, from the method's order */
     if (in->inertia || in->bc != LCE_BC_CLAMPED_FREE || in->mesh_grade != 1.0) {
-        lce_fmt_put(buf, len, &o, "; n_s %d %s (no error model: %s)", in->n_s, kept(in, "n_s"),
+        lce_fmt_put(buf, len, &o, "; n_s %d %s (no error model: %s)", in->n_s, "kept",
              in->inertia ? "dynamics" : in->bc != LCE_BC_CLAMPED_FREE ? "clamped-clamped" : "graded mesh");
     } else {
         const int order = lce_rod_default_order(out);
@@ -482,7 +514,7 @@ int lce_split_choose(const lce_params *in, lce_params *out, lce_warnings *w, cha
         snprintf(why, sizeof why, "order %d, turning ~%.2g rad%s", order, th,
                  !grazing(out, th) ? "" : out->shadow ? ", grazing light, shadow" : ", grazing light");
         if (on_command_line(in, "n_s") || in->n_s >= nsn) {
-            lce_fmt_put(buf, len, &o, "; n_s %d %s (needs %d: %s)", in->n_s, kept(in, "n_s"), nsn, why);
+            lce_fmt_put(buf, len, &o, "; n_s %d %s (needs %d: %s)", in->n_s, kept(in->n_s < nsn), nsn, why);
             if (in->n_s < nsn && w)
                 lce_warn_add(w, "n_s = %d is coarse for the rod's order-%d method under a turning of ~%.2g "
                                 "rad: expect ~%.0e L on the tip (tol = %g); set n_s >= %d",

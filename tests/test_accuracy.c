@@ -400,15 +400,17 @@ START_TEST(fast_cis_kinetics_get_their_step)
     /* decay = on: the cis update's step error model (split_tol.c: KT_TIP Theta dt^2 Gamma J
      * (Gamma J + 1/tau) on the tip, KT_STRESS dt^2 Gamma J (Gamma J + 1/tau) on the stress)
      * lowers the scene's dt = 0.05 s where the kinetics are fast.  Measured time errors:
-     * bend J = 4e4 (t_end 0.5 s): dt 9.7e-4 s, 2.87e-5 L (the scene's dt, its adaptive
-     * steps: 1.01e-4 L); bend h = 50 um, J = 4000 (t_end 3 s): dt 0.011 s, 2.97e-5 L (the
+     * bend J = 4e4 (t_end 0.5 s): dt 9.7e-4 s, 1.69e-5 L (the scene's dt, its adaptive
+     * steps: 1.01e-4 L); bend h = 50 um, J = 4000 (t_end 3 s): dt 0.011 s, 2.42e-5 L (the
      * scene's dt: 5.15e-4 L, the controller does not see the bleaching front's lag);
-     * photostress h = 50 um, J = 4000 (t_end 10 s): dt 0.019 s, 4.12e-5 of the stress (the
-     * scene's dt: 2.15e-4).  A dt set on the command line is taken as it is, and said. */
+     * photostress h = 50 um, J = 4000 (t_end 10 s): dt 0.0067 s (the heat coupling
+     * KT_HEAT; 0.019 s before it, 4.12e-5), 1.72e-5 of the stress (the scene's dt: 2.15e-4).
+     * (The ceiling then follows the kinetics: lce_split_dt_follow, from dt/sqrt(3).)  A dt
+     * set on the command line is taken as it is, and said. */
     static const struct { const char *sc, *a, *b, *c; double dt, e, e_set; } v[] = {
-        {"bend", "J=40000", "t_end=0.5", NULL, 9.7e-4, 2.87e-5, 1.01e-4},
-        {"bend", "h=50e-6", "J=4000", "t_end=3", 0.011, 2.97e-5, 5.15e-4},
-        {"photostress", "h=50e-6", "J=4000", "t_end=10", 0.019, 4.12e-5, 2.15e-4},
+        {"bend", "J=40000", "t_end=0.5", NULL, 9.7e-4, 1.69e-5, 1.01e-4},
+        {"bend", "h=50e-6", "J=4000", "t_end=3", 0.011, 2.42e-5, 5.15e-4},
+        {"photostress", "h=50e-6", "J=4000", "t_end=10", 0.0067, 1.72e-5, 2.15e-4},
     };
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
         const char *const var[] = {v[i].a, v[i].b, v[i].c, NULL};
@@ -431,13 +433,56 @@ START_TEST(fast_cis_kinetics_get_their_step)
 }
 END_TEST
 
+/* Issue 21 item 3.  (a) The coupling term: clamped-clamped, the heat source of eq. (4)
+ * follows the bleaching, and with it the thermal stress (KT_HEAT, split_tol.c).
+ * photostress J = 4e4 over its first two pulses against fixed steps of 5e-5 s (n_z =
+ * 32, CN heat: 1.3e-7 from 2.5e-5 s): at tol's choice 5.1e-5 of the saturation; at the
+ * old ceiling (1.9e-3 s, set: warned now) 3.1e-4.  (b) The ceiling follows the kinetics'
+ * actual rate (lce_split_dt_follow): once the beam has saturated the step grows back to
+ * the scene's.  bend J = 4e4 over 3 s against dt-refined steps: within 5e-5 L in < 1/4
+ * of the steps the fixed ceiling took (30 s: 819 steps, was 31222; 1.7e-5 L). */
+START_TEST(the_ceiling_holds_the_heat_coupling_and_follows_the_kinetics)
+{
+    const char *const run[] = {"J=4e4", "t_end=2.4", NULL};
+    const char *const old[] = {"J=4e4", "t_end=2.4", "dt=1.9e-3", NULL};
+    const char *const ref[] = {"J=4e4", "t_end=2.4", "dt=5e-5", "adapt=off", "n_z=32", "heat_model=cn", NULL};
+    run_hist("photostress", ref, &HB, NULL);
+    double dt;
+    int warned, warned_old;
+    const double e = time_error("photostress", run, &dt, &warned);
+    const double e_old = time_error("photostress", old, &dt, &warned_old);
+    fprintf(stderr, "photostress J = 4e4, two pulses: %.3e of the stress at tol's choice, %.3e at the "
+            "old ceiling 1.9e-3 s (%swarned)\n", e, e_old, warned_old ? "" : "not ");
+    ck_assert_double_le(e, 1e-4);
+    ck_assert_double_ge(e_old, 2e-4);
+    ck_assert_int_eq(warned, 0);
+    ck_assert_int_eq(warned_old, 1);
+
+    const char *const bend[] = {"J=40000", "t_end=3", NULL};
+    ref_steps("bend", bend);
+    lce_split *s = NULL;
+    run_hist("bend", bend, &HA, &s);
+    lce_split_stats st;
+    lce_split_get_stats(s, &st);
+    const double dt_fixed = lce_split_params(s)->dt;
+    lce_split_free(s);
+    const double eb = tip_diff(&HA, &HB, 5e-3, NULL);
+    fprintf(stderr, "bend J = 4e4, 3 s: %.3e L in %ld steps (the fixed ceiling %.2g s: %.0f)\n", eb, st.steps,
+            dt_fixed, 3.0 / dt_fixed);
+    ck_assert_double_le(eb, 5e-5);
+    ck_assert_double_lt((double)st.steps, 0.25 * 3.0 / dt_fixed);
+}
+END_TEST
+
 START_TEST(the_heat_stage_keeps_tol_at_photostress_j1000)
 {
     /* photostress J = 1000 runs CN heat (the two-scale lag bound fails) at the scene's
      * dt = 0.05 s: x = dt 2 G_b/(rho c_s h) = 0.125 on the slow mode, whose smooth dt^2
      * error the controller does not see; the split's substeps (x <= 0.032 at tol = 1e-4,
      * split_tol.c) take it within tol.  Two pulses (t_end 2.4 s), the time error alone
-     * against dt-refined steps: measured 5.63e-5 of the last stress (no substeps: 2.78e-4). */
+     * against dt-refined steps: measured 5.63e-5 of the last stress at the scene's dt (no
+     * substeps: 2.78e-4); since the heat coupling (KT_HEAT, issue 21) tol lowers dt to
+     * 0.027 s: 3.45e-5. */
     const char *const var[] = {"J=1000", "t_end=2.4", NULL};
     double dt;
     int warned;
@@ -445,7 +490,7 @@ START_TEST(the_heat_stage_keeps_tol_at_photostress_j1000)
     const double e = time_error("photostress", var, &dt, &warned);
     fprintf(stderr, "photostress J=1000 t_end 2.4 s: time error %.3e of the last stress (tol 1e-4)\n", e);
     ck_assert_double_le(e, 8e-5);
-    ck_assert_double_eq(dt, 0.05);
+    ck_assert_double_eq(dt, 0.027);
 }
 END_TEST
 
@@ -466,7 +511,7 @@ START_TEST(the_scene_defaults_keep_their_step)
         ck_assert_double_eq(q.dt, dt[i]);
         ck_assert_double_eq(q.rtol, p.rtol);
         ck_assert_int_eq(w.n, 0);
-        ck_assert_ptr_nonnull(strstr(buf, i < 2 ? "dt 0.05 s from the scene" : "dynamics"));
+        ck_assert_ptr_nonnull(strstr(buf, i < 2 ? "dt 0.05 s kept" : "dynamics"));
     }
 }
 END_TEST
@@ -667,9 +712,10 @@ int main(void)
     tcase_add_test(tc, the_scene_defaults_keep_their_step);
     tcase_add_test(tc, the_heat_stage_keeps_tol_at_photostress_j1000);
     suite_add_tcase(su, tc);
-    TCase *tt = tcase_create("tol turning");   /* CK_RUN_CASE="tol turning": ~5 s */
+    TCase *tt = tcase_create("tol issue21");   /* CK_RUN_CASE="tol issue21": ~15 s */
     tcase_set_timeout(tt, 120);
     tcase_add_test(tt, tol_holds_under_large_turning_shade_and_tip_loads);
+    tcase_add_test(tt, the_ceiling_holds_the_heat_coupling_and_follows_the_kinetics);
     suite_add_tcase(su, tt);
     return check_run(su);
 }
