@@ -558,25 +558,31 @@ static int run_args(const char *tag, const char *const *args)
 /* A run to t1 continued to t2 equals a run straight to t2, for each scene. */
 START_TEST(continue_equals_uninterrupted)
 {
-    static const struct { const char *scene, *t1, *t2; int shapes; } C[] = {
-        {"oscill", "t_end=0.9", "t_end=1", 1}, /* metrics window [0.8, 1]: its first rows read back */
-        {"bend", "t_end=3", "t_end=6", 1},
-        {"photostress", "t_end=3", "t_end=6.5", 0}};
+    static const struct { const char *scene, *t1, *t2; int shapes; const char *kv; } C[] = {
+        {"oscill", "t_end=0.9", "t_end=1", 1, NULL}, /* metrics window [0.8, 1]: its first rows read back */
+        {"bend", "t_end=3", "t_end=6", 1, NULL},
+        {"photostress", "t_end=3", "t_end=6.5", 0, NULL},
+        /* the quasi-static step ceiling that follows the kinetics (tol lowers dt at this J):
+         * its current value comes back from the checkpoint */
+        {"bend", "t_end=1.5", "t_end=3", 0, "J=4e4"}};
     for (size_t i = 0; i < sizeof C / sizeof *C; i++) {
         char scene[64], a[PATH_MAX + 32], b[PATH_MAX + 32];
         snprintf(scene, sizeof scene, "data/%s.scene", C[i].scene);
-        snprintf(a, sizeof a, "%s/cont_%s", tmp, C[i].scene);
-        snprintf(b, sizeof b, "%s/ref_%s", tmp, C[i].scene);
-        ck_assert_int_eq(run_args("c1", (const char *[]){"run", scene, "--set", C[i].t1, "--out", a, NULL}), 0);
+        snprintf(a, sizeof a, "%s/cont_%s%zu", tmp, C[i].scene, i);
+        snprintf(b, sizeof b, "%s/ref_%s%zu", tmp, C[i].scene, i);
+        const char *kv = C[i].kv ? C[i].kv : C[i].t1;   /* a repeated key: the last one holds */
+        ck_assert_int_eq(run_args("c1", (const char *[]){"run", scene, "--set", kv, "--set", C[i].t1, "--out", a, NULL}), 0);
         ck_assert(exists(a, "checkpoint.bin"));
         ck_assert_int_eq(run_args("c2", (const char *[]){"run", "--continue", a, "--set", C[i].t2, NULL}), 0);
-        ck_assert_int_eq(run_args("c3", (const char *[]){"run", scene, "--set", C[i].t2, "--out", b, NULL}), 0);
+        kv = C[i].kv ? C[i].kv : C[i].t2;
+        ck_assert_int_eq(run_args("c3", (const char *[]){"run", scene, "--set", kv, "--set", C[i].t2, "--out", b, NULL}), 0);
         same_table(a, b, "history.tsv");
         if (C[i].shapes) { same_table(a, b, "shapes.tsv"); same_table(a, b, "profiles.tsv"); }
         same_counters(a, b);
         char v[64];
         ck_assert(summary_value(a, "summary.tsv", "continued_from", v, sizeof v));
-        fprintf(stderr, "continue %s: %s then %s = %s straight, bit for bit\n", C[i].scene, C[i].t1, C[i].t2, C[i].t2);
+        fprintf(stderr, "continue %s %s: %s then %s = %s straight, bit for bit\n", C[i].scene, C[i].kv ? C[i].kv : "",
+                C[i].t1, C[i].t2, C[i].t2);
     }
 }
 END_TEST

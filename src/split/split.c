@@ -525,8 +525,8 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     const double dt_restart = p->adapt ? fmax(p->dt_min, 1e-2 * dt_max) : dt_max;
     const double eps_t = 1e-9 * fmin(p->dt_out, dt_max);
     split_ctl *c = &s->ctl;
-    s->dt_ceil = dt_max;
     if (!c->started) {
+        s->dt_ceil = dt_max;
         history_row(s, &hist, 0.0);
         if (want_shapes) shape_rows(s, &shp, &prof);
         if (s->at.n) rows_at(s, 0.0, eps_t);

@@ -72,8 +72,8 @@ struct lce_split {
     split_at at;              /* n = 0 but in lce_split_run_at */
     /* the quasi-static step ceiling that follows the kinetics (issue 21 item 3): dt_cap >
      * 0 (the scene's dt) where tol lowered dt for the cis kinetics with adapt = on; dt_ceil
-     * the ceiling now (from the last step's rate; not in a checkpoint: a continued run
-     * starts again from the fixed ceiling, the safe side) */
+     * the ceiling now (from the last step's rate; in the checkpoint, so a continued run
+     * is bit-identical to an uninterrupted one) */
     double dt_cap, dt_ceil;
     /* what failed last: stage name, time, residual */
     lce_warnings warn;        /* settings or discretization the user should know about */

@@ -49,6 +49,7 @@ void lce_split_state(lce_split *s, lce_state *st)
     /* the time loop */
     LCE_STATE_I(st, "loop.restart", &s->ctl.restart, 1);
     LCE_STATE_D(st, "loop.dt_try", &s->ctl.dt_try, 1);
+    LCE_STATE_D(st, "loop.dt_ceil", &s->dt_ceil, 1);
     LCE_STATE_D(st, "loop.t_out", &s->ctl.t_out, 1);
     LCE_STATE_D(st, "loop.t_shape", &s->ctl.t_shape, 1);
     LCE_STATE_D(st, "loop.t_sw", &s->ctl.t_sw, 1);
