@@ -303,7 +303,11 @@ START_TEST(far_start_converges_to_the_same_answer)
     ck_assert_msg(a.status == LCE_FIT_CONVERGED && b.status == LCE_FIT_CONVERGED, "status %s, %s",
                   lce_fit_status_word(a.status), lce_fit_status_word(b.status));
     fprintf(stderr, "far start: %d runs (%d iterations); from the truth %d runs\n", b.runs, b.iters, a.runs);
-    ck_assert_msg(b.runs <= 60, "%d runs from the far start", b.runs);
+    /* a start a factor 3 off may need another discretization than the answer (bend: n_s
+     * 37 there for the larger turning, 6 at the answer), and the fit then converges again
+     * on the answer's (the answer does not depend on the start): that pass costs about
+     * what a fit from the truth costs */
+    ck_assert_msg(b.runs <= 60 + a.runs, "%d runs from the far start (%d from the truth)", b.runs, a.runs);
     for (int j = 0; j < 3; j++) {
         ck_assert_msg(fabs(a.value[j] - b.value[j]) < 0.1 * a.se[j], "key %d: %.9g against %.9g (se %g)", j, a.value[j],
                       b.value[j], a.se[j]);
