@@ -5,6 +5,7 @@
 #   make asan test                               the same under ASan + UBSan
 #   make regress-full                            full scenes' outputs bit-identical to the record
 #   make plot RUN=DIR                            the figures of one run, into DIR
+#   make lib | make install PREFIX=DIR | make uninstall | make python   the C library and the Python package
 #   make bench | make bench-variants | make bench-scipy | make plots | make docs | make dist | make fuzz FUZZ_SECONDS=600 (each of two parsers)
 CC      ?= gcc
 PKGS    := lapacke openblas check
@@ -20,7 +21,11 @@ OPT     ?= -O2
 MODDIRS := $(sort $(patsubst %/,%,$(dir $(wildcard src/*/*.c src/*/*.h))))
 INC     := -Iinclude $(addprefix -I,$(MODDIRS))
 HDRS    := $(wildcard include/*.h src/*/*.h)
-CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) $(INC) $(PKG_CFLAGS) $(SAN)
+# Every object position-independent (one object set for the program, the tests, the
+# static and the shared library; -fvisibility=hidden: the shared library exports only
+# the lcebeam_* of include/lcebeam.h, and calls inside it bind locally, as before).
+PIC     := -fPIC -fvisibility=hidden
+CFLAGS_ALL = -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) $(PIC) $(INC) $(PKG_CFLAGS) $(SAN)
 LDLIBS_ALL = $(PKG_LIBS) -lm $(SAN)
 
 BUILD   := build
@@ -48,15 +53,28 @@ TESTUTIL := $(wildcard tests/util_*.c)
 CASE    ?= bend
 ARGS    ?=
 VERSION := $(shell cat VERSION)
+MAJOR   := $(firstword $(subst ., ,$(VERSION)))
+# The library (include/lcebeam.h; docs/api.md): liblcebeam.so.MAJOR (soname) ->
+# liblcebeam.so.VERSION, and liblcebeam.a (the same objects as liblce.a).
+SONAME  := liblcebeam.so.$(MAJOR)
+SOLIB   := $(BUILD)/liblcebeam.so.$(VERSION)
+ALIB    := $(BUILD)/liblcebeam.a
+PREFIX  ?= /usr/local
+DESTDIR ?=
+PYTHON  ?= /usr/bin/python3
 
-.PHONY: all deps deps-plots deps-sweep deps-bench run test asan bench bench-variants bench-scipy plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
-all: $(BIN)
+.PHONY: all deps deps-plots deps-sweep deps-bench deps-python lib install uninstall example python pytest run test asan bench bench-variants bench-scipy plots plot docs dist fuzz clean regress-full regress-update mutants tests FORCE
+all: $(BIN) lib
 
 # Install what a fresh Debian lacks: .ci/deps.sh asks dpkg-query for each package and,
 # as root, runs apt-get update && apt-get install for the missing ones; otherwise it
 # prints that exact apt-get line and fails.
 deps:
 	@./.ci/deps.sh liblapacke-dev libopenblas-dev check pkg-config
+
+# The Python package (python/, docs/python.md): Debian's Python with NumPy and pytest.
+deps-python:
+	@./.ci/deps.sh python3-dev python3-numpy python3-setuptools python3-pytest python3-pip
 
 deps-plots:
 	@./.ci/deps.sh gnuplot-nox
@@ -102,6 +120,57 @@ $(LIB): $(OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 
+lib: $(BUILD)/$(SONAME) $(ALIB)
+
+$(SOLIB): $(OBJ)
+	@mkdir -p $(@D)
+	$(CC) -shared -Wl,-soname,$(SONAME) -Wl,--no-undefined -o $@ $^ $(LDLIBS_ALL)
+
+$(BUILD)/$(SONAME): $(SOLIB)
+	ln -sf $(notdir $(SOLIB)) $@
+	ln -sf $(SONAME) $(BUILD)/liblcebeam.so
+
+$(ALIB): $(LIB)
+	cp $(LIB) $@
+
+$(BUILD)/lcebeam.pc: lcebeam.pc.in VERSION
+	@mkdir -p $(@D)
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' lcebeam.pc.in > $@
+
+# make install PREFIX=DIR [DESTDIR=STAGE]: the header, both libraries, lcebeam.pc, the
+# program; make uninstall removes exactly those.
+install: $(BIN) lib FORCE
+	@rm -f $(BUILD)/lcebeam.pc && $(MAKE) --no-print-directory $(BUILD)/lcebeam.pc PREFIX='$(PREFIX)'
+	install -d '$(DESTDIR)$(PREFIX)/include' '$(DESTDIR)$(PREFIX)/lib/pkgconfig' '$(DESTDIR)$(PREFIX)/bin'
+	install -m 644 include/lcebeam.h '$(DESTDIR)$(PREFIX)/include/'
+	install -m 755 $(SOLIB) '$(DESTDIR)$(PREFIX)/lib/'
+	ln -sf $(notdir $(SOLIB)) '$(DESTDIR)$(PREFIX)/lib/$(SONAME)'
+	ln -sf $(SONAME) '$(DESTDIR)$(PREFIX)/lib/liblcebeam.so'
+	install -m 644 $(ALIB) '$(DESTDIR)$(PREFIX)/lib/'
+	install -m 644 $(BUILD)/lcebeam.pc '$(DESTDIR)$(PREFIX)/lib/pkgconfig/'
+	install -m 755 $(BIN) '$(DESTDIR)$(PREFIX)/bin/'
+
+uninstall:
+	rm -f '$(DESTDIR)$(PREFIX)/include/lcebeam.h' '$(DESTDIR)$(PREFIX)/lib/$(notdir $(SOLIB))' \
+	  '$(DESTDIR)$(PREFIX)/lib/$(SONAME)' '$(DESTDIR)$(PREFIX)/lib/liblcebeam.so' \
+	  '$(DESTDIR)$(PREFIX)/lib/liblcebeam.a' '$(DESTDIR)$(PREFIX)/lib/pkgconfig/lcebeam.pc' \
+	  '$(DESTDIR)$(PREFIX)/bin/lcebeam'
+
+# examples/tip.c built against a temporary install with pkg-config, run, its output
+# checked against the command line's history.tsv (tests/example.sh).
+example: $(BIN) lib
+	@./tests/example.sh '$(abspath $(BUILD))/example' $(BIN)
+
+# The Python package: make python installs it (pip, Debian's Python, no index);
+# make pytest runs its tests against this build's shared library (python/ on PYTHONPATH).
+python: lib | deps-python
+	cp $(SOLIB) python/lcebeam/$(SONAME)
+	$(PYTHON) -m pip install --no-build-isolation --no-index --break-system-packages ./python
+
+pytest: $(BIN) lib | deps-python
+	@cd python && LCEBEAM_LIB='$(abspath $(BUILD)/$(SONAME))' LCE_BIN='$(abspath $(BIN))' PYTHONPATH=. \
+	  $(PYTHON) -m pytest -q -p no:cacheprovider tests
+
 $(BIN): $(MAINSRC) $(LIB) $(HDRS) | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS_ALL) $(MAINSRC) $(LIB) $(LDLIBS_ALL) -o $@
@@ -120,7 +189,12 @@ run: $(BIN)
 VALGRIND = $(if $(SAN),,$(shell command -v valgrind 2>/dev/null))
 tests: $(BIN) $(TESTBIN)
 
-test: $(BIN) $(TESTBIN) | deps-sweep
+# Without SAN: the example against a temporary install and the Python tests first (a
+# failure stops make test; pytest's own line says skips, and tests/pytest.sh fails on any
+# skip), then every Check suite; the last line is tests/run.sh's "N passed, N failed".
+test: $(BIN) $(TESTBIN) $(if $(SAN),,lib) | deps-sweep $(if $(SAN),,deps-python)
+	@if [ -z "$(SAN)" ]; then $(MAKE) --no-print-directory example && \
+	  LCEBEAM_LIB='$(abspath $(BUILD)/$(SONAME))' LCE_BIN='$(abspath $(BIN))' ./tests/pytest.sh $(PYTHON); fi
 	@LCE_BIN=$(BIN) ./tests/run.sh $(TESTBIN)
 	@if [ -n "$(VALGRIND)" ]; then \
 	  CK_FORK=no valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=all \
@@ -155,7 +229,6 @@ bench-variants: $(BIN)
 # The bend scene solved independently with SciPy (plots/scipy_bend.py) against the full
 # model, and the two timed side by side (data/bench_scipy.md; ~2 min; installs nothing:
 # make deps-bench).  PYTHON is Debian's, where deps-bench puts NumPy and SciPy.
-PYTHON  ?= /usr/bin/python3
 bench-scipy: $(BIN)
 	OPENBLAS_NUM_THREADS=1 ./plots/bench_scipy.sh $(BIN) $(PYTHON)
 

@@ -238,7 +238,8 @@ static void old_files(lce_out *o, char *old_id, size_t idlen)
         if (!strncmp(line, "run_id\t", 7)) snprintf(old_id, idlen, "%.*s", LCE_RUN_ID_LEN, line + 7);
         if (strncmp(line, "files\t", 6)) continue;
         listed = 1;
-        for (char *tok = strtok(line + 6, " "); tok; tok = strtok(NULL, " ")) out_add_name(o->old, &o->nold, tok);
+        char *save = NULL;   /* strtok_r: strtok keeps hidden state, two runs in two threads would share it */
+        for (char *tok = strtok_r(line + 6, " ", &save); tok; tok = strtok_r(NULL, " ", &save)) out_add_name(o->old, &o->nold, tok);
     }
     if (f) fclose(f);
     if (!listed)

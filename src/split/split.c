@@ -19,6 +19,7 @@
 #include "split_impl.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -387,7 +388,7 @@ static const char *const SHAPE_COLS[] = {"t", "S", "x", "y", "theta"};
 #define SHAPE_MIN 40   /* points a shape row block has at least (nodes + in between) */
 static const char *const PROF_COLS[] = {"t", "z", "nc", "T"};
 
-static void history_row(lce_split *s, lce_table *tb, double dt)
+static void history_row(lce_split *s, lce_table *tb, double dt, const lce_split_run_opts *ro)
 {
     const lce_params *p = s->p;
     const lce_rod *r = s->rod;
@@ -420,12 +421,14 @@ static void history_row(lce_split *s, lce_table *tb, double dt)
                        r->E_kin, r->E_el, r->E_kin + r->E_el + r->E_grav, r->theta[n],
                        ncm, tm, dep, s->kap_cs[pc], dt, (double)s->last_split_iters,
                        r->E_grav, r->W_light, r->W_diss, r->W_num, r->vy[n]};
-    lce_table_row(tb, v);
+    if (tb->open) lce_table_row(tb, v);
+    if (ro && ro->row) ro->row(ro->row_ctx, v, NHIST);
     lce_split_window_record(s);
 }
 
 static void shape_rows(const lce_split *s, lce_table *sh, lce_table *pr)
 {
+    if (!sh->open) return;   /* a run without files (lce_split_run_ex, out = NULL) */
     const lce_rod *r = s->rod;
     /* every node, and on coarse meshes points in between (>= SHAPE_MIN rows a shape) */
     const int sub = (SHAPE_MIN + s->n_s - 1) / s->n_s;
@@ -477,12 +480,44 @@ static int checkpoint(lce_split *s, lce_out *out, lce_table *const *tabs, int nt
 int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
                   lce_progress_fn progress, void *ctx)
 {
+    lce_split_run_opts ro;
+    memset(&ro, 0, sizeof ro);
+    ro.out = out;
+    ro.stop = stop;
+    ro.progress = progress;
+    ro.ctx = ctx;
+    ro.t_until = INFINITY;
+    return lce_split_run_ex(s, &ro);
+}
+
+int lce_split_history_ncols(void) { return NHIST; }
+const char *lce_split_history_col(int j) { return j >= 0 && j < NHIST ? HIST_COLS[j] : NULL; }
+
+/* The history rows a run from t = 0 to t_end makes at most: one at t = 0, one at each
+ * output time and each light switch, one at t_end. */
+long lce_split_history_rows_max(const lce_params *p)
+{
+    const double eps_t = 1e-9 * fmin(p->dt_out, p->dt);
+    long k = 0, n = 2;
+    for (double t = next_multiple(0.0, p->dt_out, &k, eps_t); t < p->t_end + eps_t; t = next_multiple(t, p->dt_out, &k, eps_t))
+        n++;
+    for (double t = lce_light_next_switch(p, eps_t); t < p->t_end + eps_t; t = lce_light_next_switch(p, t + eps_t))
+        n++;
+    return n;
+}
+
+int lce_split_run_ex(lce_split *s, const lce_split_run_opts *ro)
+{
     const lce_params *p = s->p;
+    lce_out *out = ro->out;
+    volatile sig_atomic_t *stop = ro->stop;
+    lce_progress_fn progress = ro->progress;
+    void *ctx = ro->ctx;
     lce_table hist = {0}, shp = {0}, prof = {0};   /* closing an unopened table: no-op */
     lce_table *const tabs[] = {&hist, &shp, &prof};
-    int want_shapes = p->dt_shape > 0;
-    int rc = lce_table_open(&hist, out, "history", NHIST, HIST_COLS);
-    if (rc == LCE_OK && want_shapes) {
+    int want_shapes = p->dt_shape > 0;   /* shape times are events (steps land) with or without files */
+    int rc = out ? lce_table_open(&hist, out, "history", NHIST, HIST_COLS) : LCE_OK;
+    if (rc == LCE_OK && want_shapes && out) {
         rc = lce_table_open(&shp, out, "shapes", 5, SHAPE_COLS);
         if (rc == LCE_OK) rc = lce_table_open(&prof, out, "profiles", 4, PROF_COLS);
     }
@@ -499,7 +534,7 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     const double eps_t = 1e-9 * fmin(p->dt_out, dt_max);
     split_ctl *c = &s->ctl;
     if (!c->started) {
-        history_row(s, &hist, 0.0);
+        history_row(s, &hist, 0.0, ro);
         if (want_shapes) shape_rows(s, &shp, &prof);
         c->dt_try = dt_restart;
         c->k_out = c->k_shape = 0;
@@ -512,8 +547,11 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     c->wall_before = s->st.wall_s;
     double wall0 = now(), last_prog = wall0, out_time = 0.0, last_ckpt = wall0;
     rc = LCE_OK;
-    while (s->t < p->t_end - eps_t) {
-        if (stop && *stop) { rc = LCE_EINTR; s->fail_stage = "interrupted"; s->fail_t = s->t; break; }
+    const double t_stop = fmin(p->t_end, ro->t_until);
+    while (s->t < t_stop - eps_t) {
+        if ((stop && *stop) || (ro->cancel && atomic_load_explicit(ro->cancel, memory_order_relaxed))) {
+            rc = LCE_EINTR; s->fail_stage = "interrupted"; s->fail_t = s->t; break;
+        }
         double t_ev = fmin(fmin(c->t_out, c->t_shape), fmin(c->t_sw, p->t_end));
         double h = fmin(c->dt_try, dt_max), rem = t_ev - s->t;
         int land = 0;
@@ -559,14 +597,14 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
             c->t_sw = lce_light_next_switch(p, fmax(s->t, c->t_sw) + eps_t);
         }
         int at_out = s->t >= c->t_out - eps_t;
-        if (at_out || at_switch || s->t >= p->t_end) history_row(s, &hist, h);
+        if (at_out || at_switch || s->t >= p->t_end) history_row(s, &hist, h, ro);
         if (at_out) c->t_out = next_multiple(s->t, p->dt_out, &c->k_out, eps_t);
         if (s->t >= c->t_shape - eps_t) {
             shape_rows(s, &shp, &prof);
             c->t_shape = next_multiple(s->t, p->dt_shape, &c->k_shape, eps_t);
         }
         double t1 = now();
-        if (at_out && t1 - last_ckpt >= c->ckpt_every && s->t < p->t_end - eps_t) {
+        if (out && at_out && t1 - last_ckpt >= c->ckpt_every && s->t < p->t_end - eps_t) {
             s->st.wall_s = c->wall_before + (to - wall0 - out_time);
             if (checkpoint(s, out, tabs, 3) != LCE_OK) { rc = LCE_EIO; s->fail_stage = "output"; break; }
             last_ckpt = t1 = now();
@@ -580,9 +618,11 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     s->st.t_out = out_time;
     s->st.wall_s = c->wall_before + (now() - wall0 - out_time);
     /* the last accepted state, whatever ended the run: a run can be continued from it */
-    int r0 = checkpoint(s, out, tabs, 3);
+    int r0 = out ? checkpoint(s, out, tabs, 3) : LCE_OK;
     int r1 = lce_table_close(&hist), r2 = lce_table_close(&shp), r3 = lce_table_close(&prof);
     if (rc == LCE_OK && (r0 || r1 || r2 || r3)) { rc = LCE_EIO; s->fail_stage = "output"; }
+    /* stopped at t_until before t_end: the run goes on at the next call */
+    if (rc == LCE_OK && s->t < p->t_end - eps_t) return LCE_OK;
     if (rc == LCE_OK) lce_split_window_finish(s);
     lce_split_decay_finish(s);   /* the bound over the steps taken, whatever ended the run */
     return rc;

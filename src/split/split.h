@@ -102,6 +102,37 @@ typedef void (*lce_progress_fn)(void *ctx, double t, double t_end, long steps, d
 int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
                   lce_progress_fn progress, void *ctx);
 
+/* The same time loop with every option (lce_split_run is it with out, stop, progress):
+ *   out      the run folder, or NULL: no files (no tables, no checkpoints); shape times
+ *            stay events where steps land, so the history is the same either way;
+ *   stop     as above; cancel (may be NULL) is polled the same way, atomically (another
+ *            thread may set it), and ends the run with LCE_EINTR before the next step;
+ *   row      (may be NULL) called with each history row as it is made (n values in the
+ *            order of lce_split_history_col), after it went to the table;
+ *   t_until  return LCE_OK after the first accepted step that reaches t_until (>= it,
+ *            within 1e-9 of a step) when that is before t_end; the next call goes on
+ *            with the very steps an uninterrupted run takes (INFINITY: to t_end).
+ *            Only the call that reaches t_end (or fails) finishes the run (the
+ *            oscillation metrics, the period and decay warnings). */
+#include <stdatomic.h>
+typedef void (*lce_row_cb)(void *ctx, const double *v, int n);
+typedef struct {
+    lce_out *out;
+    volatile sig_atomic_t *stop;
+    const atomic_int *cancel;
+    lce_progress_fn progress;
+    void *ctx;
+    lce_row_cb row;
+    void *row_ctx;
+    double t_until;
+} lce_split_run_opts;
+int lce_split_run_ex(lce_split *s, const lce_split_run_opts *o);
+/* The history's columns (history.tsv's header): how many, the name of column j (NULL
+ * outside 0..n-1); the most rows a run of p from t = 0 to t_end makes. */
+int lce_split_history_ncols(void);
+const char *lce_split_history_col(int j);
+long lce_split_history_rows_max(const lce_params *p);
+
 /* The state as named arrays (lce_state.h: the split's, the time loop's and every
  * stage's), for checkpoints: pointers into s, valid until the next step. */
 void lce_split_state(lce_split *s, lce_state *st);
