@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "lce_alloc.h"
+#include "lcebeam.h"
 #include "linalg.h"
 #include "mesh.h"
 #include "stability.h"
@@ -255,6 +256,77 @@ START_TEST(run_without_memory_for_output)
 }
 END_TEST
 
+/* The public API's constructors (include/lcebeam.h): each allocation failing in turn gives
+ * LCEBEAM_ENOMEM, no handle (*out NULL) and no leak; then the constructor succeeds. */
+typedef int (*api_make)(const void *arg, void **out);
+static int mk_scene_new(const void *a, void **o) { (void)a; return lcebeam_scene_new((lcebeam_scene **)o, NULL, 0); }
+static int mk_scene_load(const void *a, void **o) { return lcebeam_scene_load(a, (lcebeam_scene **)o, NULL, 0); }
+static int mk_scene_builtin(const void *a, void **o) { return lcebeam_scene_load_builtin(a, (lcebeam_scene **)o, NULL, 0); }
+static int mk_scene_copy(const void *a, void **o) { return lcebeam_scene_copy(a, (lcebeam_scene **)o); }
+static int mk_run(const void *a, void **o) { return lcebeam_run_new(a, (lcebeam_run **)o, NULL, 0); }
+static int mk_stab(const void *a, void **o) { return lcebeam_stability_new(a, (lcebeam_stability **)o, NULL, 0); }
+static int mk_find(const void *a, void **o)
+{
+    return lcebeam_find_new(a, "J", 100, 1e4, 0, 3, (lcebeam_find **)o, NULL, 0);
+}
+
+static void api_loop(const char *what, api_make make, const void *arg, void (*destroy)(void *), long max_k)
+{
+    const long live0 = lce_alloc_live();
+    long k;
+    for (k = 1;; k++) {
+        if (max_k && k > max_k) {   /* the first max_k only (each try repeats the whole call), then whole */
+            void *h = NULL;
+            ck_assert_int_eq(make(arg, &h), LCEBEAM_OK);
+            destroy(h);
+            break;
+        }
+        void *h = (void *)1;
+        lce_alloc_fail_at(k);
+        int rc = make(arg, &h);
+        long calls = lce_alloc_calls();
+        lce_alloc_fail_at(0);
+        if (rc == LCEBEAM_OK) {
+            ck_assert_ptr_nonnull(h);
+            ck_assert_msg(calls < k, "%s: allocation %ld failed but the constructor succeeded", what, k);
+            destroy(h);
+            break;
+        }
+        ck_assert_msg(rc == LCEBEAM_ENOMEM, "%s: k = %ld: rc %d (%s), want LCEBEAM_ENOMEM", what, k, rc,
+                      lcebeam_strerror(rc));
+        ck_assert_msg(h == NULL, "%s: k = %ld: a handle left behind", what, k);
+        ck_assert_msg(lce_alloc_live() == live0, "%s: k = %ld: %ld blocks leaked", what, k, lce_alloc_live() - live0);
+    }
+    ck_assert_int_eq(lce_alloc_live(), live0);
+    fprintf(stderr, "%s survives each of its %s%ld allocations failing\n", what, max_k ? "first " : "", k - 1);
+}
+
+static void free_scene(void *h) { lcebeam_scene_free(h); }
+static void free_run(void *h) { lcebeam_run_free(h); }
+static void free_stab(void *h) { lcebeam_stability_free(h); }
+static void free_find(void *h) { lcebeam_find_free(h); }
+
+START_TEST(api_constructors)
+{
+    lcebeam_scene *bend = NULL, *osc = NULL, *sus = NULL;
+    ck_assert_int_eq(lcebeam_scene_load_builtin("bend", &bend, NULL, 0), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_load_builtin("oscill", &osc, NULL, 0), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_load_builtin("oscill_sustained", &sus, NULL, 0), LCEBEAM_OK);
+    api_loop("lcebeam_scene_new", mk_scene_new, NULL, free_scene, 0);
+    api_loop("lcebeam_scene_load", mk_scene_load, "data/bend.scene", free_scene, 0);
+    api_loop("lcebeam_scene_load_builtin", mk_scene_builtin, "oscill", free_scene, 0);
+    api_loop("lcebeam_scene_copy", mk_scene_copy, bend, free_scene, 0);
+    api_loop("lcebeam_run_new bend", mk_run, bend, free_run, 0);
+    api_loop("lcebeam_run_new oscill", mk_run, osc, free_run, 0);
+    api_loop("lcebeam_stability_new", mk_stab, sus, free_stab, 0);
+    /* --find repeats the analysis at each point (stability_alloc loops over that one) */
+    api_loop("lcebeam_find_new", mk_find, sus, free_find, 40);
+    lcebeam_scene_free(bend);
+    lcebeam_scene_free(osc);
+    lcebeam_scene_free(sus);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("alloc");
@@ -269,6 +341,7 @@ int main(void)
     tcase_add_test(tc, split_alloc_bad_mesh_is_earg);
     tcase_add_test(tc, scene_reading_and_mesh_check);
     tcase_add_test(tc, run_without_memory_for_output);
+    tcase_add_test(tc, api_constructors);
     suite_add_tcase(su, tc);
     return check_run(su);
 }

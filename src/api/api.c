@@ -251,9 +251,9 @@ const char *lcebeam_scene_name(const lcebeam_scene *sc) { return sc ? sc->p.name
 /* The checks load_scene (main.c) makes after the last --set. */
 static int validate(const lce_params *p, char *err, size_t errlen)
 {
-    if (lce_params_validate(p, err, errlen) != LCE_OK || lce_mesh_validate(p, err, errlen) != LCE_OK)
-        return LCEBEAM_EPARSE;
-    return LCEBEAM_OK;
+    if (lce_params_validate(p, err, errlen) != LCE_OK) return LCEBEAM_EPARSE;
+    int rc = lce_mesh_validate(p, err, errlen);   /* LCE_ENOMEM: no memory for its trial mesh */
+    return rc == LCE_OK ? LCEBEAM_OK : rc == LCE_ENOMEM ? LCEBEAM_ENOMEM : LCEBEAM_EPARSE;
 }
 
 int lcebeam_scene_validate(lcebeam_scene *sc)
@@ -728,9 +728,11 @@ int lcebeam_find_new(const lcebeam_scene *sc, const char *key, double lo, double
         put_err(err, errlen, msg);
         return LCEBEAM_EPARSE;
     }
-    if (validate(&sc->p, msg, sizeof msg) != LCE_OK || lce_stab_applies(&sc->p, msg, sizeof msg) != LCE_OK) {
+    int rc = validate(&sc->p, msg, sizeof msg);
+    if (rc == LCE_OK && lce_stab_applies(&sc->p, msg, sizeof msg) != LCE_OK) rc = LCEBEAM_EPARSE;
+    if (rc != LCE_OK) {
         put_err(err, errlen, msg);
-        return LCEBEAM_EPARSE;
+        return rc;
     }
     lcebeam_find *f = lce_calloc(1, sizeof *f);
     if (!f) { put_err(err, errlen, "out of memory"); return LCEBEAM_ENOMEM; }
@@ -740,7 +742,7 @@ int lcebeam_find_new(const lcebeam_scene *sc, const char *key, double lo, double
     f->fo.hi = hi;
     f->fo.all = all != 0;
     if (points) f->fo.points = points;
-    int rc = lce_stab_find(&sc->p, &f->fo, &f->res, msg, sizeof msg);
+    rc = lce_stab_find(&sc->p, &f->fo, &f->res, msg, sizeof msg);
     if (rc != LCE_OK) {
         put_err(err, errlen, rc == LCE_EPARSE ? msg : lce_strerror(rc));
         lce_free(f);
