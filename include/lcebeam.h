@@ -81,6 +81,10 @@ enum {
 /* A short text for a code ("no memory", ...); never NULL. */
 LCEBEAM_API const char *lcebeam_strerror(int code);
 
+/* The blocks the library holds now, over every handle of the process (an atomic count:
+ * a leak check for tests and bindings; 0 when every handle has been freed). */
+LCEBEAM_API long lcebeam_live_blocks(void);
+
 /* ---- keys ----------------------------------------------------------------------------
  * The scene keys, as `lcebeam keys` lists them. */
 enum { LCEBEAM_KEY_REAL = 0, LCEBEAM_KEY_INT = 1, LCEBEAM_KEY_WORD = 2 };

@@ -65,6 +65,8 @@ const char *lcebeam_strerror(int code)
     return lce_strerror(code);
 }
 
+long lcebeam_live_blocks(void) { return lce_alloc_live(); }
+
 int lcebeam_nkeys(void) { return lce_params_nkeys(); }
 
 int lcebeam_key_info(int i, lcebeam_key *info)
