@@ -74,7 +74,7 @@ deps:
 
 # The Python package (python/, docs/python.md): Debian's Python with NumPy and pytest.
 deps-python:
-	@./.ci/deps.sh python3-dev python3-numpy python3-setuptools python3-pytest python3-pip
+	@./.ci/deps.sh python3-dev python3-numpy python3-setuptools python3-wheel python3-pytest python3-pip
 
 deps-plots:
 	@./.ci/deps.sh gnuplot-nox
@@ -168,8 +168,7 @@ python: lib | deps-python
 	$(PYTHON) -m pip install --no-build-isolation --no-index --break-system-packages ./python
 
 pytest: $(BIN) lib | deps-python
-	@cd python && LCEBEAM_LIB='$(abspath $(BUILD)/$(SONAME))' LCE_BIN='$(abspath $(BIN))' PYTHONPATH=. \
-	  $(PYTHON) -m pytest -q -p no:cacheprovider tests
+	@LCEBEAM_LIB='$(abspath $(BUILD)/$(SONAME))' LCE_BIN='$(abspath $(BIN))' ./tests/pytest.sh $(PYTHON)
 
 $(BIN): $(MAINSRC) $(LIB) $(HDRS) | deps
 	@mkdir -p $(@D)

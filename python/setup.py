@@ -21,6 +21,6 @@ setup(
     packages=["lcebeam"],
     package_data={"lcebeam": libs},
     python_requires=">=3.9",
-    install_requires=["numpy"],
+    # NumPy: Debian's python3-numpy (make deps-python); not a pip requirement, nothing is fetched
     zip_safe=False,
 )
