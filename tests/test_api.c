@@ -197,8 +197,10 @@ START_TEST(scene_calls)
     ck_assert_int_eq(lcebeam_scene_write(NULL, a, sizeof a), LCEBEAM_EARG);
     ck_assert_int_eq(lcebeam_scene_nwarnings(NULL), 0);
     ck_assert_ptr_null(lcebeam_scene_name(NULL));
-    ck_assert_int_eq(lcebeam_scene_copy(NULL, &c), LCEBEAM_EARG);
-    ck_assert_int_eq(lcebeam_scene_load(NULL, &c, err, sizeof err), LCEBEAM_EARG);
+    lcebeam_scene *z = s;
+    ck_assert_int_eq(lcebeam_scene_copy(NULL, &z), LCEBEAM_EARG);
+    ck_assert_ptr_null(z);   /* *out NULL on failure */
+    ck_assert_int_eq(lcebeam_scene_load(NULL, &z, err, sizeof err), LCEBEAM_EARG);
     ck_assert_int_eq(lcebeam_scene_load("data/bend.scene", NULL, err, sizeof err), LCEBEAM_EARG);
     ck_assert_int_eq(lcebeam_run_new(NULL, &r, err, sizeof err), LCEBEAM_EARG);
     lcebeam_scene_free(NULL);
