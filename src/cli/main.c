@@ -231,8 +231,8 @@ int provenance(char *buf, size_t len, int argc, char **argv, const lce_params *p
 
 static int cmd_params(const lce_params *p)
 {
-    static char text[16384];
-    static lce_params q;
+    char text[16384];
+    lce_params q;
     char chosen[512];
     lce_warnings w;
     lce_warn_init(&w);
@@ -336,7 +336,7 @@ int run_split(int argc, char **argv, lce_split *s, const lce_params *p, const ch
     if (tty) fputs("\r\033[K", stderr);
     for (int i = n_warned; i < w->n; i++) msg("warning: %s", w->msg[i]);   /* from the steps taken */
 
-    static char summary[65536];
+    char summary[65536];
     int n = provenance(summary, sizeof summary, argc, argv, p, lce_out_run_id(out), start);
     if (n >= 0 && extra) n += snprintf(summary + n, sizeof summary - (size_t)n, "%s", extra);
     int ok = rc == LCE_OK;
@@ -397,7 +397,7 @@ int main(int argc, char **argv)
         msg("%s needs a scene file (try --help)", cmd);
         return EXIT_INPUT;
     }
-    static lce_params p, base;
+    lce_params p, base;
     run_opts o;
     int st = load_scene(argc, argv, is_run, &p, &base, &o, NULL, NULL);
     if (st) return st;

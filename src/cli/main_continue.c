@@ -115,7 +115,7 @@ int cmd_continue(int argc, char **argv)
     int rc = lce_ckpt_read(&ck, path, err, sizeof err);
     if (rc != LCE_OK) { msg("%s", err); return rc == LCE_EIO ? EXIT_IO : EXIT_INPUT; }
     const lce_ckpt_meta *m = lce_ckpt_get_meta(ck);
-    static lce_params was, p;
+    lce_params was, p;
     lce_params_defaults(&was);
     if (lce_params_read_buffer(&was, path, lce_ckpt_params(ck), strlen(lce_ckpt_params(ck)), err, sizeof err) != LCE_OK) {
         msg("%s", err);
