@@ -505,17 +505,23 @@ END_TEST
 
 int main(void)
 {
+    /* "calls": the library alone (valgrind-clean: CK_RUN_CASE=calls); "cli": against the
+     * program's files (a native subprocess: under valgrind OpenBLAS takes other kernels,
+     * and the last bits of the eigenvalues differ) */
     Suite *su = suite_create("api");
-    TCase *tc = tcase_create("api");
-    tcase_add_checked_fixture(tc, setup, teardown);
-    tcase_set_timeout(tc, 120);
+    TCase *tc = tcase_create("calls"), *tcli = tcase_create("cli");
+    TCase *both[] = {tc, tcli};
+    for (int i = 0; i < 2; i++) {
+        tcase_add_checked_fixture(both[i], setup, teardown);
+        tcase_set_timeout(both[i], 120);
+        suite_add_tcase(su, both[i]);
+    }
     tcase_add_test(tc, version_and_codes);
     tcase_add_test(tc, keys_and_builtin_scenes);
     tcase_add_test(tc, scene_calls);
-    tcase_add_test(tc, run_bend_as_the_cli);
-    tcase_add_test(tc, run_cancel_and_folder);
     tcase_add_test(tc, two_runs_in_two_threads);
-    tcase_add_test(tc, stability_as_the_cli);
-    suite_add_tcase(su, tc);
+    tcase_add_test(tcli, run_bend_as_the_cli);
+    tcase_add_test(tcli, run_cancel_and_folder);
+    tcase_add_test(tcli, stability_as_the_cli);
     return check_run(su);
 }
