@@ -342,6 +342,9 @@ START_TEST(run_cancel_and_folder)
     snprintf(dir, sizeof dir, "%s/api", tmp);
     ck_assert_int_eq(lcebeam_run_set_output(run, dir, 0), LCEBEAM_OK);
     ck_assert_int_eq(lcebeam_run_set_output(run, dir, 0), LCEBEAM_ESTATE);
+    ck_assert_int_eq(lcebeam_run_advance(run, 3.0), LCEBEAM_OK);    /* in pieces: the tables stay open */
+    ck_assert_int_eq(lcebeam_run_advance(run, 12.5), LCEBEAM_OK);
+    ck_assert(exists(dir, "history.partial.tsv"));
     ck_assert_int_eq(lcebeam_run_solve(run), LCEBEAM_OK);
     for (const char *const *f = (const char *const[]){"history.tsv", "shapes.tsv", "profiles.tsv", "summary.tsv", NULL};
          *f; f++)
@@ -355,6 +358,15 @@ START_TEST(run_cancel_and_folder)
     ck_assert_ptr_nonnull(strstr(lcebeam_run_errmsg(run), dir));
     ck_assert_int_eq(lcebeam_run_set_output(run, dir, 1), LCEBEAM_OK);
     lcebeam_run_free(run);   /* freed before it ran: the folder's lock released, nothing committed */
+    ck_assert(exists(dir, "summary.tsv"));
+    char dir2[PATH_MAX + 64];
+    snprintf(dir2, sizeof dir2, "%s/paused", tmp);
+    ck_assert_int_eq(lcebeam_run_new(sc, &run, err, sizeof err), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_run_set_output(run, dir2, 0), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_run_advance(run, 1.0), LCEBEAM_OK);
+    lcebeam_run_free(run);   /* freed while paused: the partial tables closed, nothing committed */
+    ck_assert(exists(dir2, "history.partial.tsv"));
+    ck_assert(!exists(dir2, "summary.tsv"));
     ck_assert_int_eq(lcebeam_run_new(sc, &run, err, sizeof err), LCEBEAM_OK);
     ck_assert_int_eq(lcebeam_run_set_output(run, dir, 1), LCEBEAM_OK);
     lcebeam_run_free(run);

@@ -313,8 +313,8 @@ struct lcebeam_run {
 void lcebeam_run_free(lcebeam_run *run)
 {
     if (!run) return;
+    lce_split_free(run->s);     /* first: it closes the tables of the folder it may hold open */
     lce_out_close(run->out);
-    lce_split_free(run->s);
     lce_free(run->hist);
     lce_free(run->sum);
     lce_free(run);

@@ -56,6 +56,7 @@ void lce_split_free(lce_split *s)
     lce_free(s->y_new); lce_free(s->y_hist); lce_free(s->a_old);
     lce_split_window_free(s);
     lce_split_decay_free(s);
+    for (int i = 0; i < 3; i++) lce_table_close(&s->run_tab[i]);   /* a run freed while paused */
     lce_free(s);
 }
 
@@ -513,18 +514,20 @@ int lce_split_run_ex(lce_split *s, const lce_split_run_opts *ro)
     volatile sig_atomic_t *stop = ro->stop;
     lce_progress_fn progress = ro->progress;
     void *ctx = ro->ctx;
-    lce_table hist = {0}, shp = {0}, prof = {0};   /* closing an unopened table: no-op */
-    lce_table *const tabs[] = {&hist, &shp, &prof};
+    /* the tables live in s (zeroed at alloc; closing an unopened table: no-op), opened by
+     * the first call with a folder, kept open while the run is paused at t_until */
+    lce_table *hist = &s->run_tab[0], *shp = &s->run_tab[1], *prof = &s->run_tab[2];
+    lce_table *const tabs[] = {hist, shp, prof};
     int want_shapes = p->dt_shape > 0;   /* shape times are events (steps land) with or without files */
-    int rc = out ? lce_table_open(&hist, out, "history", NHIST, HIST_COLS) : LCE_OK;
-    if (rc == LCE_OK && want_shapes && out) {
-        rc = lce_table_open(&shp, out, "shapes", 5, SHAPE_COLS);
-        if (rc == LCE_OK) rc = lce_table_open(&prof, out, "profiles", 4, PROF_COLS);
+    int rc = out && !hist->open ? lce_table_open(hist, out, "history", NHIST, HIST_COLS) : LCE_OK;
+    if (rc == LCE_OK && want_shapes && out && !shp->open) {
+        rc = lce_table_open(shp, out, "shapes", 5, SHAPE_COLS);
+        if (rc == LCE_OK) rc = lce_table_open(prof, out, "profiles", 4, PROF_COLS);
     }
     if (rc != LCE_OK) {
-        lce_table_close(&hist);
-        lce_table_close(&shp);
-        lce_table_close(&prof);
+        lce_table_close(hist);
+        lce_table_close(shp);
+        lce_table_close(prof);
         s->fail_stage = "output";
         return LCE_EIO;
     }
@@ -534,8 +537,8 @@ int lce_split_run_ex(lce_split *s, const lce_split_run_opts *ro)
     const double eps_t = 1e-9 * fmin(p->dt_out, dt_max);
     split_ctl *c = &s->ctl;
     if (!c->started) {
-        history_row(s, &hist, 0.0, ro);
-        if (want_shapes) shape_rows(s, &shp, &prof);
+        history_row(s, hist, 0.0, ro);
+        if (want_shapes) shape_rows(s, shp, prof);
         c->dt_try = dt_restart;
         c->k_out = c->k_shape = 0;
         c->t_out = next_multiple(0.0, p->dt_out, &c->k_out, eps_t);
@@ -597,10 +600,10 @@ int lce_split_run_ex(lce_split *s, const lce_split_run_opts *ro)
             c->t_sw = lce_light_next_switch(p, fmax(s->t, c->t_sw) + eps_t);
         }
         int at_out = s->t >= c->t_out - eps_t;
-        if (at_out || at_switch || s->t >= p->t_end) history_row(s, &hist, h, ro);
+        if (at_out || at_switch || s->t >= p->t_end) history_row(s, hist, h, ro);
         if (at_out) c->t_out = next_multiple(s->t, p->dt_out, &c->k_out, eps_t);
         if (s->t >= c->t_shape - eps_t) {
-            shape_rows(s, &shp, &prof);
+            shape_rows(s, shp, prof);
             c->t_shape = next_multiple(s->t, p->dt_shape, &c->k_shape, eps_t);
         }
         double t1 = now();
@@ -617,12 +620,12 @@ int lce_split_run_ex(lce_split *s, const lce_split_run_opts *ro)
     }
     s->st.t_out = out_time;
     s->st.wall_s = c->wall_before + (now() - wall0 - out_time);
+    /* stopped at t_until before t_end: the run goes on at the next call, its tables open */
+    if (rc == LCE_OK && s->t < p->t_end - eps_t) return LCE_OK;
     /* the last accepted state, whatever ended the run: a run can be continued from it */
     int r0 = out ? checkpoint(s, out, tabs, 3) : LCE_OK;
-    int r1 = lce_table_close(&hist), r2 = lce_table_close(&shp), r3 = lce_table_close(&prof);
+    int r1 = lce_table_close(hist), r2 = lce_table_close(shp), r3 = lce_table_close(prof);
     if (rc == LCE_OK && (r0 || r1 || r2 || r3)) { rc = LCE_EIO; s->fail_stage = "output"; }
-    /* stopped at t_until before t_end: the run goes on at the next call */
-    if (rc == LCE_OK && s->t < p->t_end - eps_t) return LCE_OK;
     if (rc == LCE_OK) lce_split_window_finish(s);
     lce_split_decay_finish(s);   /* the bound over the steps taken, whatever ended the run */
     return rc;

@@ -61,6 +61,9 @@ struct lce_split {
     int last_split_iters;
     lce_split_stats st;
     split_ctl ctl;
+    /* the run folder's tables (history, shapes, profiles) while lce_split_run_ex writes
+     * them: open across the calls of a run advanced in pieces, closed when it ends */
+    lce_table run_tab[3];
     /* what failed last: stage name, time, residual */
     lce_warnings warn;        /* settings or discretization the user should know about */
     const char *fail_stage;
