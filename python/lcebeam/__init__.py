@@ -119,10 +119,10 @@ class Scene:
             _h = h
         self._h = _h
 
-    def __del__(self):
+    def __del__(self, _free=lib.lcebeam_scene_free):   # bound now: at exit the module's globals may be gone
         h, self._h = getattr(self, "_h", None), None
         if h:
-            lib.lcebeam_scene_free(h)
+            _free(h)
 
     def copy(self):
         h = ctypes.c_void_p()
@@ -294,12 +294,14 @@ class Run:
                 self.close()
                 _raise(rc, msg)
 
-    def close(self):
+    def close(self, _free=lib.lcebeam_run_free):
+        """Free the run (its history is gone; a Result holds copies).  Again: nothing."""
         h, self._h = getattr(self, "_h", None), None
         if h:
-            lib.lcebeam_run_free(h)
+            _free(h)
 
-    __del__ = close
+    def __del__(self):
+        self.close()
 
     def __enter__(self):
         return self
