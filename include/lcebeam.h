@@ -5,8 +5,8 @@
  *
  * Conventions (the SUNDIALS/CVODE kind):
  *   - Opaque handles: lcebeam_scene, lcebeam_run, lcebeam_stability, lcebeam_find.  Each
- *     is made by a *_new/_load function that returns a status and the handle through its
- *     last-but-two argument, and released by its *_free (NULL does nothing).
+ *     is made by a *_new/_load/_copy function that returns a status and the handle through
+ *     its `out` argument, and released by its *_free (NULL does nothing).
  *   - Every function that can fail returns a status: LCEBEAM_OK (0) or a negative
  *     LCEBEAM_E* code.  The message of the last failure on a handle is
  *     lcebeam_*_errmsg(h): one line, the text the command line prints after "lcebeam: "
@@ -147,7 +147,8 @@ LCEBEAM_API const char *lcebeam_scene_name(const lcebeam_scene *sc);
  * LCEBEAM_EPARSE with the message (naming where the key was set). */
 LCEBEAM_API int lcebeam_scene_validate(lcebeam_scene *sc);
 /* The warnings on the settings as they are now (a value that looks like another unit,
- * a key without effect): how many, and message i (borrowed, until the next set). */
+ * a key without effect): how many (this call collects them into sc: a write, for the
+ * thread rules), and message i (borrowed, until the next set or count). */
 LCEBEAM_API int lcebeam_scene_nwarnings(lcebeam_scene *sc);
 LCEBEAM_API const char *lcebeam_scene_warning(const lcebeam_scene *sc, int i);
 /* The whole scene as a scene file (what `lcebeam params` prints) into buf: the length
