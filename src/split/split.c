@@ -19,6 +19,7 @@
 #include "split_impl.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -55,6 +56,7 @@ void lce_split_free(lce_split *s)
     lce_free(s->y_new); lce_free(s->y_hist); lce_free(s->a_old);
     lce_split_window_free(s);
     lce_split_decay_free(s);
+    for (int i = 0; i < 3; i++) lce_table_close(&s->run_tab[i]);   /* a run freed while paused */
     lce_free(s);
 }
 
@@ -427,11 +429,12 @@ static void history_values(const lce_split *s, double dt, double *v_out)
     memcpy(v_out, v, sizeof v);
 }
 
-static void history_row(lce_split *s, lce_table *tb, double dt)
+static void history_row(lce_split *s, lce_table *tb, double dt, const lce_split_run_opts *ro)
 {
     double v[NHIST];
     history_values(s, dt, v);
-    lce_table_row(tb, v);
+    if (tb->open) lce_table_row(tb, v);
+    if (ro && ro->row) ro->row(ro->row_ctx, v, NHIST);
     lce_split_window_record(s);
 }
 
@@ -452,6 +455,7 @@ const char *lce_split_history_col(int i) { return i >= 0 && i < NHIST ? HIST_COL
 
 static void shape_rows(const lce_split *s, lce_table *sh, lce_table *pr)
 {
+    if (!sh->open) return;   /* a run without files (lce_split_run_ex, out = NULL) */
     const lce_rod *r = s->rod;
     /* every node, and on coarse meshes points in between (>= SHAPE_MIN rows a shape) */
     const int sub = (SHAPE_MIN + s->n_s - 1) / s->n_s;
@@ -504,19 +508,50 @@ static int checkpoint(lce_split *s, lce_out *out, lce_table *const *tabs, int nt
 int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
                   lce_progress_fn progress, void *ctx)
 {
+    lce_split_run_opts ro;
+    memset(&ro, 0, sizeof ro);
+    ro.out = out;
+    ro.stop = stop;
+    ro.progress = progress;
+    ro.ctx = ctx;
+    ro.t_until = INFINITY;
+    return lce_split_run_ex(s, &ro);
+}
+
+/* The history rows a run from t = 0 to t_end makes at most: one at t = 0, one at each
+ * output time and each light switch, one at t_end. */
+long lce_split_history_rows_max(const lce_params *p)
+{
+    const double eps_t = 1e-9 * fmin(p->dt_out, p->dt);
+    long k = 0, n = 2;
+    for (double t = next_multiple(0.0, p->dt_out, &k, eps_t); t < p->t_end + eps_t; t = next_multiple(t, p->dt_out, &k, eps_t))
+        n++;
+    for (double t = lce_light_next_switch(p, eps_t); t < p->t_end + eps_t; t = lce_light_next_switch(p, t + eps_t))
+        n++;
+    return n;
+}
+
+int lce_split_run_ex(lce_split *s, const lce_split_run_opts *ro)
+{
     const lce_params *p = s->p;
-    lce_table hist = {0}, shp = {0}, prof = {0};   /* closing an unopened table: no-op */
-    lce_table *const tabs[] = {&hist, &shp, &prof};
-    int want_shapes = p->dt_shape > 0;
-    int rc = out ? lce_table_open(&hist, out, "history", NHIST, HIST_COLS) : LCE_OK;
-    if (rc == LCE_OK && want_shapes && out) {
-        rc = lce_table_open(&shp, out, "shapes", 5, SHAPE_COLS);
-        if (rc == LCE_OK) rc = lce_table_open(&prof, out, "profiles", 4, PROF_COLS);
+    lce_out *out = ro->out;
+    volatile sig_atomic_t *stop = ro->stop;
+    lce_progress_fn progress = ro->progress;
+    void *ctx = ro->ctx;
+    /* the tables live in s (zeroed at alloc; closing an unopened table: no-op), opened by
+     * the first call with a folder, kept open while the run is paused at t_until */
+    lce_table *hist = &s->run_tab[0], *shp = &s->run_tab[1], *prof = &s->run_tab[2];
+    lce_table *const tabs[] = {hist, shp, prof};
+    int want_shapes = p->dt_shape > 0;   /* shape times are events (steps land) with or without files */
+    int rc = out && !hist->open ? lce_table_open(hist, out, "history", NHIST, HIST_COLS) : LCE_OK;
+    if (rc == LCE_OK && want_shapes && out && !shp->open) {
+        rc = lce_table_open(shp, out, "shapes", 5, SHAPE_COLS);
+        if (rc == LCE_OK) rc = lce_table_open(prof, out, "profiles", 4, PROF_COLS);
     }
     if (rc != LCE_OK) {
-        lce_table_close(&hist);
-        lce_table_close(&shp);
-        lce_table_close(&prof);
+        lce_table_close(hist);
+        lce_table_close(shp);
+        lce_table_close(prof);
         s->fail_stage = "output";
         return LCE_EIO;
     }
@@ -527,8 +562,8 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     split_ctl *c = &s->ctl;
     if (!c->started) {
         s->dt_ceil = dt_max;
-        history_row(s, &hist, 0.0);
-        if (want_shapes) shape_rows(s, &shp, &prof);
+        history_row(s, hist, 0.0, ro);
+        if (want_shapes) shape_rows(s, shp, prof);
         if (s->at.n) rows_at(s, 0.0, eps_t);
         c->dt_try = dt_restart;
         c->k_out = c->k_shape = 0;
@@ -541,8 +576,11 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     c->wall_before = s->st.wall_s;
     double wall0 = now(), last_prog = wall0, out_time = 0.0, last_ckpt = wall0;
     rc = LCE_OK;
-    while (s->t < p->t_end - eps_t) {
-        if (stop && *stop) { rc = LCE_EINTR; s->fail_stage = "interrupted"; s->fail_t = s->t; break; }
+    const double t_stop = fmin(p->t_end, ro->t_until);
+    while (s->t < t_stop - eps_t) {
+        if ((stop && *stop) || (ro->cancel && atomic_load_explicit(ro->cancel, memory_order_relaxed))) {
+            rc = LCE_EINTR; s->fail_stage = "interrupted"; s->fail_t = s->t; break;
+        }
         double t_ev = fmin(fmin(c->t_out, c->t_shape), fmin(c->t_sw, p->t_end));
         if (s->at.k < s->at.n) t_ev = fmin(t_ev, s->at.t[s->at.k]);
         double h = fmin(c->dt_try, s->dt_ceil), rem = t_ev - s->t;
@@ -590,18 +628,18 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
             c->t_sw = lce_light_next_switch(p, fmax(s->t, c->t_sw) + eps_t);
         }
         int at_out = s->t >= c->t_out - eps_t;
-        if (at_out || at_switch || s->t >= p->t_end) history_row(s, &hist, h);
+        if (at_out || at_switch || s->t >= p->t_end) history_row(s, hist, h, ro);
         if (at_out) c->t_out = next_multiple(s->t, p->dt_out, &c->k_out, eps_t);
         if (s->at.n) {
             rows_at(s, h, eps_t);
             if (s->at.k == s->at.n) break;   /* the last time asked for: done */
         }
         if (s->t >= c->t_shape - eps_t) {
-            shape_rows(s, &shp, &prof);
+            shape_rows(s, shp, prof);
             c->t_shape = next_multiple(s->t, p->dt_shape, &c->k_shape, eps_t);
         }
         double t1 = now();
-        if (at_out && t1 - last_ckpt >= c->ckpt_every && s->t < p->t_end - eps_t) {
+        if (out && at_out && t1 - last_ckpt >= c->ckpt_every && s->t < p->t_end - eps_t) {
             s->st.wall_s = c->wall_before + (to - wall0 - out_time);
             if (checkpoint(s, out, tabs, 3) != LCE_OK) { rc = LCE_EIO; s->fail_stage = "output"; break; }
             last_ckpt = t1 = now();
@@ -614,9 +652,11 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
     }
     s->st.t_out = out_time;
     s->st.wall_s = c->wall_before + (now() - wall0 - out_time);
+    /* stopped at t_until before t_end: the run goes on at the next call, its tables open */
+    if (rc == LCE_OK && isfinite(ro->t_until) && s->t < p->t_end - eps_t) return LCE_OK;
     /* the last accepted state, whatever ended the run: a run can be continued from it */
-    int r0 = checkpoint(s, out, tabs, 3);
-    int r1 = lce_table_close(&hist), r2 = lce_table_close(&shp), r3 = lce_table_close(&prof);
+    int r0 = out ? checkpoint(s, out, tabs, 3) : LCE_OK;
+    int r1 = lce_table_close(hist), r2 = lce_table_close(shp), r3 = lce_table_close(prof);
     if (rc == LCE_OK && (r0 || r1 || r2 || r3)) { rc = LCE_EIO; s->fail_stage = "output"; }
     if (rc == LCE_OK) lce_split_window_finish(s);
     lce_split_decay_finish(s);   /* the bound over the steps taken, whatever ended the run */

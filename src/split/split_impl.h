@@ -75,6 +75,9 @@ struct lce_split {
      * the ceiling now (from the last step's rate; in the checkpoint, so a continued run
      * is bit-identical to an uninterrupted one) */
     double dt_cap, dt_ceil;
+    /* the run folder's tables (history, shapes, profiles) while lce_split_run_ex writes
+     * them: open across the calls of a run advanced in pieces, closed when it ends */
+    lce_table run_tab[3];
     /* what failed last: stage name, time, residual */
     lce_warnings warn;        /* settings or discretization the user should know about */
     const char *fail_stage;
