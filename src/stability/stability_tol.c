@@ -87,7 +87,8 @@ int lce_stab_choose(const lce_params *in, lce_params *out, int *grow, char *buf,
                     lce_stab_ns_error(n), target, LCE_STAB_TOL_FACTOR);
     }
     char e[512];
-    if (lce_mesh_validate(out, e, sizeof e) != LCE_OK) return LCE_EPARSE;
+    rc = lce_mesh_validate(out, e, sizeof e);   /* allocates: its failure is not bad input */
+    if (rc != LCE_OK) return rc == LCE_ENOMEM ? rc : LCE_EPARSE;
     return o < len ? LCE_OK : LCE_ENOMEM;
 }
 
