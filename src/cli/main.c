@@ -81,6 +81,10 @@ static void usage(FILE *f)
           "         the value of KEY in [LO, HI] where the leading pair crosses sigma = 0\n"
           "         (summary.tsv critical_KEY, critical_freq_Hz; --find-all: every one);\n"
           "         default DIR out/NAME-stability[-HASH]\n"
+          "cycle    lcebeam cycle SCENE [--set key=value]... [--warm S] [--steps N] [--out DIR]:\n"
+          "         the periodic orbit under steady light by shooting, its Floquet multipliers\n"
+          "         (DIR/cycle.tsv, cycle_history.tsv; docs/cycle.md); default DIR\n"
+          "         out/NAME-cycle[-HASH]\n"
           "--force  replace a complete run in DIR; the old files stay until the new run\n"
           "         completes\n"
           "--continue DIR  extend the run in DIR from its checkpoint (only t_end, dt_out and\n"
@@ -384,6 +388,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "collect")) return cmd_collect(argc, argv);
     if (!strcmp(cmd, "sweep-task")) return cmd_sweep_task(argc, argv);
     if (!strcmp(cmd, "stability")) return cmd_stability(argc, argv);
+    if (!strcmp(cmd, "cycle")) return cmd_cycle(argc, argv);   /* main_cycle.c */
     int is_run = !strcmp(cmd, "run"), is_params = !strcmp(cmd, "params");
     /* from the start: a signal before the time loop ends the run at its first step, with
      * the partial files of a run interrupted there, instead of killing it unannounced */

@@ -21,6 +21,8 @@ int cmd_collect(int argc, char **argv);
 int cmd_sweep_task(int argc, char **argv);
 /* lcebeam stability SCENE ... (main_stability.c).  Exit status. */
 int cmd_stability(int argc, char **argv);
+/* lcebeam cycle SCENE ... (main_cycle.c).  Exit status. */
+int cmd_cycle(int argc, char **argv);
 
 /* The options every scene command shares (main.c). */
 typedef struct {

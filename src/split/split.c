@@ -387,7 +387,13 @@ static const char *const SHAPE_COLS[] = {"t", "S", "x", "y", "theta"};
 #define SHAPE_MIN 40   /* points a shape row block has at least (nodes + in between) */
 static const char *const PROF_COLS[] = {"t", "z", "nc", "T"};
 
-static void history_row(lce_split *s, lce_table *tb, double dt)
+int lce_split_history_cols(const char *const **cols)
+{
+    *cols = HIST_COLS;
+    return NHIST;
+}
+
+void lce_split_history_values(const lce_split *s, double dt, double *v)
 {
     const lce_params *p = s->p;
     const lce_rod *r = s->rod;
@@ -416,10 +422,17 @@ static void history_row(lce_split *s, lce_table *tb, double dt)
     double dep = 0.0;
     if (p->effects != LCE_FX_THERMAL) dep += -p->C_ch * (ncp[nz - 1] - ncp[0]);
     if (Tp && p->effects != LCE_FX_CHEMICAL) dep += -p->C_th * (Tp[nz - 1] - Tp[0]);
-    double v[NHIST] = {s->t, r->x[n], r->y[n], r->fx[0] / lce_area(p), ncv / p->L, tmax,
+    const double row[NHIST] = {s->t, r->x[n], r->y[n], r->fx[0] / lce_area(p), ncv / p->L, tmax,
                        r->E_kin, r->E_el, r->E_kin + r->E_el + r->E_grav, r->theta[n],
                        ncm, tm, dep, s->kap_cs[pc], dt, (double)s->last_split_iters,
                        r->E_grav, r->W_light, r->W_diss, r->W_num, r->vy[n]};
+    memcpy(v, row, sizeof row);
+}
+
+static void history_row(lce_split *s, lce_table *tb, double dt)
+{
+    double v[NHIST];
+    lce_split_history_values(s, dt, v);
     lce_table_row(tb, v);
     lce_split_window_record(s);
 }

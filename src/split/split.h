@@ -106,6 +106,12 @@ int lce_split_run(lce_split *s, lce_out *out, volatile sig_atomic_t *stop,
  * stage's), for checkpoints: pointers into s, valid until the next step. */
 void lce_split_state(lce_split *s, lce_state *st);
 
+/* history.tsv's columns: their names (*cols) and count; and one row of them for the
+ * accepted state into v (count doubles), dt the step that led to it (0 at the start).
+ * For the cycle module's cycle_history.tsv. */
+int lce_split_history_cols(const char *const **cols);
+void lce_split_history_values(const lce_split *s, double dt, double *v);
+
 /* Wall time between the checkpoints lce_split_run writes at output times (default 1 s;
  * 0: at every output time).  The last one, at the end of the run, is always written. */
 void lce_split_set_checkpoint_every(lce_split *s, double seconds);
