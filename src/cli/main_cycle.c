@@ -102,7 +102,8 @@ static int write_cycle(lce_cycle *cy, const lce_cycle_result *r, lce_out *out, c
     if (lce_table_close(&hist) != LCE_OK || rc != LCE_OK) return rc == LCE_EIO || rc == LCE_OK ? EXIT_IO : EXIT_SOLVER;
     lce_fmt_put(sum, len, o, "cycle_freq_Hz\t%.17g\ncycle_period_s\t%.17g\ncycle_amp_m\t%.17g\ncycle_mean_m\t%.17g\n",
         r->freq, r->T, r->tip_amp, r->tip_mean);
-    lce_fmt_put(sum, len, o, "cycle_multiplier_max\t%.9g\ncycle_stable\t%s\n", r->mu_max, r->stable ? "yes" : "no");
+    lce_fmt_put(sum, len, o, "cycle_multiplier_max\t%.9g\ncycle_stable\t%s\n", r->mu_max,
+        r->stable < 0 ? "undetermined (the trivial multiplier misses 1 by more than 0.02)" : r->stable ? "yes" : "no");
     lce_fmt_put(sum, len, o, "cycle_multiplier_trivial\t%.9g\ncycle_trivial_err\t%.3g\ncycle_flow_err\t%.3g\n",
         r->n_mu ? r->mu_re[0] : NAN, r->trivial_err, r->flow_err);
     for (int k = 0; k < r->n_mu; k++)
@@ -182,7 +183,8 @@ int cmd_cycle(int argc, char **argv)
     }
     if (!status)
         msg("%s: cycle %.9g Hz, tip amplitude %.6g m (mean %.3g m), largest multiplier %.6g: %s; "
-            "output in %s", p.name, r.freq, r.tip_amp, r.tip_mean, r.mu_max, r.stable ? "stable" : "unstable", dir);
+            "output in %s", p.name, r.freq, r.tip_amp, r.tip_mean, r.mu_max,
+            r.stable < 0 ? "stability undetermined (multipliers fail their check)" : r.stable ? "stable" : "unstable", dir);
     lce_out_close(out);
     lce_cycle_free(cy);
     return status;

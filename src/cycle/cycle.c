@@ -15,13 +15,13 @@
 #include "stability.h"
 
 #define TWO_PI 6.28318530717958647692
-#define ALT_MAX 0.1   /* a primary component alternating by more than this of its change is carried */
+#define ALT_MAX 0.1   /* a primary component alternating by more than this of its change over half a period is carried */
 
 void lce_cycle_defaults(lce_cycle_opts *o)
 {
     memset(o, 0, sizeof *o);
     o->t_warm = 1.0;
-    o->tol = 1e-7;
+    o->tol = 1e-6;
     o->newton_max = 40;
     o->krylov_max = 60;
     o->arnoldi = 20;
@@ -233,6 +233,7 @@ lce_cycle *lce_cycle_alloc(const lce_params *p, const lce_cycle_opts *o, int *rc
     if (!(c->tpl = lce_calloc(tot, 1)) || !(c->buf = lce_calloc(tot, 1)) || !(c->buf2 = lce_calloc(tot, 1)) ||
         !(c->buf3 = lce_calloc(tot, 1)) || !(c->buf4 = lce_calloc(tot, 1)) ||
         !(c->buf5 = lce_calloc(tot, 1)) || !(c->buf6 = lce_calloc(tot, 1)) ||
+
         !(c->foff = lce_calloc(nd, sizeof *c->foff)) || !(c->fscale = lce_calloc(nd, sizeof(double))) || !(c->cmask = lce_calloc(tot / 8 + 1, 1)) ||
         !(c->uoff = lce_calloc(nd, sizeof *c->uoff)) || !(c->scale = lce_calloc(nd, sizeof(double))) ||
         !(c->z = lce_calloc(nb, sizeof(double))) || !(c->z0 = lce_calloc(nb, sizeof(double))) ||
@@ -426,6 +427,7 @@ int lce_cycle_warm(lce_cycle *c, double omega0, char *err, size_t errlen)
     lce_free(tip);
     c->T = T0;
     c->amp_start = amp;
+    c->t_warm = nw * dt;
     return finish_start(c, c->buf2, err, errlen);
 }
 
@@ -466,6 +468,40 @@ int lce_cycle_start_state(lce_cycle *c, double omega0, int (*restore)(void *ctx,
     lce_free(tip);
     c->T = T0;
     c->amp_start = amp;
+    return finish_start(c, c->buf2, err, errlen);
+}
+
+int lce_cycle_start_from(lce_cycle *c, const lce_cycle *prev, char *err, size_t errlen)
+{
+    if (!prev->solved || prev->tot != c->tot || prev->ne != c->ne) {
+        lce_errmsg(err, errlen, "cycle: the previous cycle %s", prev->solved ? "has another state layout" : "is not solved");
+        return LCE_EARG;
+    }
+    for (int k = 0; k < c->ne; k++)
+        if (prev->len[k] != c->len[k]) {
+            lce_errmsg(err, errlen, "cycle: the previous cycle has another state layout");
+            return LCE_EARG;
+        }
+    memcpy(c->buf, prev->tpl, c->tot);
+    for (int j = 0; j < prev->n; j++) *(double *)(void *)(c->buf + prev->uoff[j]) = prev->z[j] * prev->scale[j];
+    int rc = cyc_restore(c, c->s, c->buf);
+    if (rc != LCE_OK) return rc;
+    c->N = prev->N;
+    c->T = prev->T;
+    const double dt = c->T / c->N;
+    set_dt(c->s, dt);
+    const int n2 = 3 * c->N;
+    for (int k = 0; k < n2 && rc == LCE_OK; k++) {
+        rc = lce_split_step(c->s, dt, 0);
+        if (rc != LCE_OK) break;
+        lce_split_accept(c->s, dt);
+        if (k == n2 - 1 - c->N / 2) rc = cyc_save(c, c->s, c->buf2);
+        if (k == n2 - 4) rc = cyc_save(c, c->s, c->buf5);
+        if (k == n2 - 3) rc = cyc_save(c, c->s, c->buf3);
+        if (k == n2 - 2) rc = cyc_save(c, c->s, c->buf4);
+    }
+    if (rc != LCE_OK) return fail_msg(c->s, rc, err, errlen);
+    c->amp_start = prev->tip_amp;
     return finish_start(c, c->buf2, err, errlen);
 }
 
@@ -559,6 +595,7 @@ void lce_cycle_get(const lce_cycle *c, lce_cycle_result *r)
     r->unknowns = c->n;
     r->W_light = c->W_light;
     r->W_diss = c->W_diss;
+    r->t_warm = c->t_warm;
 }
 
 double *lce_cycle_x(lce_cycle *c, int *n, double *T)

@@ -38,7 +38,9 @@
 typedef struct {
     int n_steps;           /* N steps a period; 0: round(T0 / p->dt) */
     double t_warm;         /* time run before the first Newton step [s] (default 1) */
-    double tol;            /* Newton: max-norm of the scaled residual (default 1e-7) */
+    double tol;            /* Newton: max-norm of the scaled residual (default 1e-6: the
+                            * period map is noisy at ~1e-6, the staggered iteration
+                            * ending at split_tol; docs/cycle.md) */
     int newton_max;        /* default 40 */
     int krylov_max;        /* GMRES products per Newton step (default 60) */
     int arnoldi;           /* Arnoldi dimension for the multipliers (default 20; 0 none) */
@@ -59,6 +61,7 @@ typedef struct {
     double phase;          /* c0 . (x - x0) / (|c0| |x|) at the end */
     int newton_iters, maps;          /* Newton steps; period maps (all uses) */
     int krylov;            /* GMRES products, all Newton steps */
+    double t_warm;         /* the warm-up's length [s] */
     int unknowns;          /* length of x */
     int n_mu;              /* multipliers found (<= LCE_CYCLE_NMU): the trivial one first
                             * (the Rayleigh quotient on the flow), then the others by
@@ -71,7 +74,8 @@ typedef struct {
                             * conserving step's neutral period-2 ringing (a factor -1 a
                             * step; the angles do not carry it), not judged */
     double mu_max;         /* largest modulus but the trivial one and the ringing */
-    int stable;            /* mu_max < 1 */
+    int stable;            /* mu_max < 1; -1 undetermined: |mu_trivial - 1| > 0.02, the
+                            * multipliers fail their own check (docs/cycle.md) */
     double W_light, W_diss;          /* the light's work and the dissipation over one period [J] */
 } lce_cycle_result;
 
@@ -100,6 +104,11 @@ int lce_cycle_warm(lce_cycle *c, double omega0, char *err, size_t errlen);
 int lce_cycle_start_state(lce_cycle *c, double omega0, int (*restore)(void *ctx, lce_state *st),
                           void *ctx, char *err, size_t errlen);
 
+/* The start from the solved cycle prev of another value of a key (continuation): its
+ * state and period, three periods of this scene's steps from there (to tell the moving
+ * and the ringing components).  The two must have the same discretization.  LCE_OK,
+ * LCE_EARG (not solved, another state layout; err) or a split failure code. */
+int lce_cycle_start_from(lce_cycle *c, const lce_cycle *prev, char *err, size_t errlen);
 /* Newton-Krylov from the start.  LCE_OK; LCE_ENEWTON when it did not converge (err: the
  * residual reached, whether it diverged) or the start decayed to the equilibrium (err
  * says so: raise the key above its critical value, or t_warm shorter); a split failure

@@ -26,6 +26,7 @@ struct lce_cycle {
     size_t *foff;
     double *fscale;
     unsigned char *buf6;
+    double t_warm;
     /* the unknowns: n doubles at byte offsets uoff[j] of the template, scale[j] */
     int n, nmax;
     size_t *uoff;

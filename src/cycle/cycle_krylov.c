@@ -20,6 +20,7 @@
 #include "lce_error.h"
 
 #define STEP_MAX 0.5
+#define TRIVIAL_MAX 0.02   /* |mu_trivial - 1| above this: the multipliers are not trusted */
 #define RING 0.2   /* multipliers within this of -1 are the step's ringing (rho_inf = 1) */
 
 static double dot(const double *a, const double *b, int n)
@@ -305,15 +306,18 @@ int cyc_arnoldi(lce_cycle *c, char *err, size_t errlen)
     }
     if ((rc = full_jvp(c, base, fl, y)) != LCE_OK) return rc;
     double num = 0.0, den = 0.0;
-    for (int i = 0; i < c->n; i++) {   /* on the primary state */
+    double fy = 0.0;
+    for (int i = 0; i < nf; i++) {   /* on the primary state (the unknowns) */
+        if (c->cmask[c->foff[i] / sizeof(double)]) continue;
         num += (y[i] - fl[i]) * (y[i] - fl[i]);
         den += fl[i] * fl[i];
+        fy += fl[i] * y[i];
     }
     R->flow_err = den > 0.0 ? sqrt(num / den) : NAN;
     /* the trivial multiplier: the Rayleigh quotient on the flow; the others from Arnoldi
      * on the complement of the flow (Schur deflation: in a basis [u, Q], u the unit flow,
      * M = [mu_1 *; 0 Q'MQ], so Q'MQ holds exactly the other multipliers) */
-    const double ff = dot(fl, fl, nf), mu1 = ff > 0.0 ? dot(fl, y, nf) / ff : NAN;
+    const double ff = dot(fl, fl, nf), mu1 = den > 0.0 ? fy / den : NAN;
     for (int i = 0; i < nf; i++) fl[i] /= sqrt(ff);
     /* Arnoldi from a consistent start: the image of a pseudo-random primary perturbation */
     unsigned long long sd = 88172645463325252ULL;
@@ -387,7 +391,8 @@ int cyc_arnoldi(lce_cycle *c, char *err, size_t errlen)
         }
         R->mu_max = fmax(R->mu_max, hypot(R->mu_re[i], R->mu_im[i]));
     }
-    R->stable = R->mu_max < 1.0;
+    /* judged only when the trivial multiplier checks (the extraction's own test) */
+    R->stable = R->trivial_err > TRIVIAL_MAX ? -1 : R->mu_max < 1.0;
     return LCE_OK;
 }
 
