@@ -178,7 +178,7 @@ int cyc_newton(lce_cycle *c, char *err, size_t errlen)
         if (it >= c->o.newton_max || !isfinite(res)) {
             lce_errmsg(err, errlen,
                        "cycle: Newton %s: scaled residual %.3g after %d steps (from %.3g), tolerance %.3g; "
-                       "start closer to the cycle (--from a time run, or a longer warm-up --warm S)",
+                       "start closer to the cycle: a longer warm-up time run (--warm S, e.g. 25)",
                        res > first ? "diverged" : "did not converge", res, it, first, c->o.tol);
             return LCE_ENEWTON;
         }
