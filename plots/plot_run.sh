@@ -24,10 +24,18 @@ for t in history shapes profiles; do
   tid=$(sed -n '2s/^# run_id\t//p' "$f")
   [ "$tid" = "$id" ] || { say "$f is of run '$tid', $summary of run '$id': not plotting a mixed folder"; exit 1; }
 done
-[ -f "$dir/history$sfx" ] || { say "$dir: no history$sfx"; exit 2; }
 has() { [ -f "$dir/$1$sfx" ]; }
 nshapes() { if has shapes; then awk -F'\t' '!/^#/ && $1 != last {n++; last = $1} END {print n + 0}' "$dir/shapes$sfx"; else echo 0; fi; }
 footer="run $id, $(val scene | sed 's/_/\\_/g'), $(val status)"   # enhanced text: _ would subscript
+# -- lcebeam cycle --continue (docs/cycle.md): the bifurcation diagram, then done --
+if [ -f "$dir/cycle$sfx" ] && [ -n "$(val continue_key)" ]; then
+  ck=$(val continue_key)
+  hopf=$(val "hopf_$ck"); [ -n "$hopf" ] || hopf=NaN
+  gnuplot -e "run='$dir'; out='$dir/plot_branch.png'; footer='$footer'; key='$ck'; hopf=$hopf" plots/cycle_branch.gp
+  echo "$dir/plot_branch.png"
+  exit 0
+fi
+[ -f "$dir/history$sfx" ] || { say "$dir: no history$sfx"; exit 2; }
 fig() { # script image
   gnuplot -e "run='$dir'; out='$dir/$2'; footer='$footer'" "plots/$1.gp"
   echo "$dir/$2"

@@ -10,6 +10,8 @@
  *     amplitude grows linearly from J_c (J = 3000 and 3300 against a (J - J_c)), and the
  *     leading non-trivial multiplier is the decay per period of a perturbed orbit's
  *     amplitude in a time run, and exp(-sigma T) of the equilibrium's growth rate sigma;
+ *   - a branch J = 2900 .. 3000 by continuation: every point, its last one the cycle
+ *     solved from its own warm-up;
  *   - bad input: pulsed light, decay = off, inertia = off, adapt = on name their key; a
  *     start below onset is no cycle (LCE_ENEWTON, the message says why). */
 #define _XOPEN_SOURCE 700   /* M_PI */
@@ -237,6 +239,34 @@ START_TEST(test_onset)
 }
 END_TEST
 
+START_TEST(test_branch)
+{
+    /* J = 2900 .. 3000 by continuation: every point converges, the amplitude rises, and
+     * the last point is the cycle solved from its own warm-up (a different start) */
+    char err[1024];
+    lce_params p;
+    scene(&p, 3000.0);
+    static lce_cycle_branch b;
+    lce_cycle_branch_opts bo;
+    lce_cycle_branch_defaults(&bo);
+    snprintf(bo.key, sizeof bo.key, "J");
+    bo.lo = 2900.0;
+    bo.hi = 3000.0;
+    bo.ds = 25.0;
+    ck_assert_msg(lce_cycle_continue(&p, NULL, &bo, &b, err, sizeof err) == LCE_OK, "%s", err);
+    printf("branch: %d points, %d maps, note '%s'\n", b.n, b.maps, b.note);
+    ck_assert_msg(b.note[0] == '\0', "%s", b.note);
+    ck_assert_double_eq_tol(b.pt[b.n - 1].key, 3000.0, 1e-9);
+    for (int k = 1; k < b.n; k++) ck_assert(b.pt[k].r.tip_amp > b.pt[k - 1].r.tip_amp);
+    lce_cycle_result r;
+    lce_cycle *c = solved(&p, &r);
+    const double da = fabs(b.pt[b.n - 1].r.tip_amp / r.tip_amp - 1.0), df = fabs(b.pt[b.n - 1].r.freq / r.freq - 1.0);
+    printf("J = 3000 by continuation against its own warm start: amplitude %.2g, frequency %.2g\n", da, df);
+    ck_assert_msg(da < 1e-4 && df < 1e-7, "amp %g freq %g", da, df);
+    lce_cycle_free(c);
+}
+END_TEST
+
 START_TEST(test_bad_input)
 {
     const char *bad[][2] = {{"pulse_on=0.1", "pulse_off"}, {"decay=off", "decay"}, {"inertia=off", "inertia"},
@@ -275,6 +305,7 @@ int main(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_fixed_point_and_time_run);
     tcase_add_test(tc, test_onset);
+    tcase_add_test(tc, test_branch);
     tcase_add_test(tc, test_bad_input);
     suite_add_tcase(su, tc);
     return check_run(su);

@@ -490,7 +490,7 @@ int lce_cycle_start_from(lce_cycle *c, const lce_cycle *prev, char *err, size_t 
     c->T = prev->T;
     const double dt = c->T / c->N;
     set_dt(c->s, dt);
-    const int n2 = 3 * c->N;
+    const int n2 = 4 * c->N;   /* an even number of periods: the ringing's sign as the start's */
     for (int k = 0; k < n2 && rc == LCE_OK; k++) {
         rc = lce_split_step(c->s, dt, 0);
         if (rc != LCE_OK) break;

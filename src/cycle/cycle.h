@@ -74,8 +74,10 @@ typedef struct {
                             * conserving step's neutral period-2 ringing (a factor -1 a
                             * step; the angles do not carry it), not judged */
     double mu_max;         /* largest modulus but the trivial one and the ringing */
-    int stable;            /* mu_max < 1; -1 undetermined: |mu_trivial - 1| > 0.02, the
-                            * multipliers fail their own check (docs/cycle.md) */
+    double mu_check;       /* |mu_max - mu_max with a tenth of the difference step| */
+    int stable;            /* mu_max < 1; -1 undetermined: |mu_trivial - 1| > 0.02 or
+                            * mu_check > 0.01 max(1, mu_max), the multipliers failing
+                            * their own checks (docs/cycle.md) */
     double W_light, W_diss;          /* the light's work and the dissipation over one period [J] */
 } lce_cycle_result;
 

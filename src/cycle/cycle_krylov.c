@@ -21,6 +21,7 @@
 
 #define STEP_MAX 0.5
 #define TRIVIAL_MAX 0.02   /* |mu_trivial - 1| above this: the multipliers are not trusted */
+#define MU_CHECK 0.01   /* the two difference steps' largest multipliers may differ by this */
 #define RING 0.2   /* multipliers within this of -1 are the step's ringing (rho_inf = 1) */
 
 static double dot(const double *a, const double *b, int n)
@@ -402,5 +403,20 @@ int lce_cycle_floquet(lce_cycle *c, char *err, size_t errlen)
         lce_errmsg(err, errlen, "cycle: no solved orbit");
         return LCE_EARG;
     }
-    return cyc_arnoldi(c, err, errlen);
+    /* twice, the second with a tenth of the difference step: the products' linearity is
+     * the extraction's check (a kink of the light crossed, a product that is not the
+     * map's derivative); disagreeing by more than 0.01 leaves the stability undetermined */
+    int rc = cyc_arnoldi(c, err, errlen);
+    if (rc != LCE_OK) return rc;
+    const lce_cycle_result first = c->res;
+    const double eps = c->o.fd_eps;
+    c->o.fd_eps = 0.1 * eps;
+    rc = cyc_arnoldi(c, err, errlen);
+    c->o.fd_eps = eps;
+    if (rc != LCE_OK) return rc;
+    const double again = c->res.mu_max;
+    c->res = first;
+    c->res.mu_check = fabs(again - first.mu_max);
+    if (c->res.mu_check > MU_CHECK * fmax(1.0, first.mu_max)) c->res.stable = -1;
+    return LCE_OK;
 }
