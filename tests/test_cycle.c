@@ -22,6 +22,7 @@
 #include <string.h>
 
 #include "cycle.h"
+#include "lce_alloc.h"
 #include "lce_error.h"
 #include "split.h"
 #include "stability.h"
@@ -267,6 +268,34 @@ START_TEST(test_branch)
 }
 END_TEST
 
+START_TEST(test_alloc_failure)
+{
+    /* every allocation of lce_cycle_alloc failing in turn: NULL, LCE_ENOMEM, nothing left */
+    lce_params p;
+    scene(&p, 1e4);
+    const long live0 = lce_alloc_live();
+    long k;
+    for (k = 1;; k++) {
+        lce_alloc_fail_at(k);
+        int rc = 12345;
+        lce_cycle *c = lce_cycle_alloc(&p, NULL, &rc);
+        const long calls = lce_alloc_calls();
+        lce_alloc_fail_at(0);
+        if (c) {
+            ck_assert_int_eq(rc, LCE_OK);
+            ck_assert(calls < k);
+            lce_cycle_free(c);
+            ck_assert_int_eq(lce_alloc_live(), live0);
+            break;
+        }
+        ck_assert_int_eq(rc, LCE_ENOMEM);
+        ck_assert_int_eq(lce_alloc_live(), live0);
+    }
+    printf("lce_cycle_alloc: %ld allocations, each failing unwinds\n", k - 1);
+    ck_assert_int_gt(k, 20);
+}
+END_TEST
+
 START_TEST(test_bad_input)
 {
     const char *bad[][2] = {{"pulse_on=0.1", "pulse_off"}, {"decay=off", "decay"}, {"inertia=off", "inertia"},
@@ -306,6 +335,7 @@ int main(void)
     tcase_add_test(tc, test_fixed_point_and_time_run);
     tcase_add_test(tc, test_onset);
     tcase_add_test(tc, test_branch);
+    tcase_add_test(tc, test_alloc_failure);
     tcase_add_test(tc, test_bad_input);
     suite_add_tcase(su, tc);
     return check_run(su);
