@@ -23,6 +23,8 @@ int cmd_sweep_task(int argc, char **argv);
 int cmd_stability(int argc, char **argv);
 /* lcebeam fit SCENE --data FILE --fit KEYS ... (main_fit.c).  Exit status. */
 int cmd_fit(int argc, char **argv);
+/* lcebeam cycle SCENE ... (main_cycle.c).  Exit status. */
+int cmd_cycle(int argc, char **argv);
 
 /* The options every scene command shares (main.c). */
 typedef struct {

@@ -429,6 +429,14 @@ static void history_values(const lce_split *s, double dt, double *v_out)
     memcpy(v_out, v, sizeof v);
 }
 
+int lce_split_history_cols(const char *const **cols)
+{
+    *cols = HIST_COLS;
+    return NHIST;
+}
+
+void lce_split_history_values(const lce_split *s, double dt, double *v) { history_values(s, dt, v); }
+
 static void history_row(lce_split *s, lce_table *tb, double dt, const lce_split_run_opts *ro)
 {
     double v[NHIST];
