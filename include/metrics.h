@@ -72,7 +72,8 @@ typedef enum {
     LCE_OSC_GROWING,
     LCE_OSC_DECAYING,
     LCE_OSC_FREE_VIBRATION,
-    LCE_OSC_LIMIT_CYCLE
+    LCE_OSC_LIMIT_CYCLE,
+    LCE_OSC_APPROACHING_CYCLE
 } lce_osc_state;
 
 typedef struct {
@@ -87,6 +88,14 @@ typedef struct {
                            * for a free vibration with its higher modes beating in) */
     double free_tol;      /* |W_light per cycle| / E_cycle at or below: free (default 1e-3) */
     int dissipative;      /* the model has physical dissipation (damping, viscosity) */
+    double settle_tol;    /* an envelope within this fraction of its limit is settled
+                           * (default 1e-3: the amplitude to three digits) */
+    double rest_tol;      /* too few cycles and a swing about the trend of at most
+                           * rest_tol * scale: static (default 2e-4: 1 um at L = 5 mm) */
+    double period_err;    /* relative period error of the model's discretization (the
+                           * caller's: split_tol.c), added to freq_err (default 0) */
+    double amp_err;       /* absolute tip error of the model's discretization [m] (the
+                           * caller's), added to amp_err (default 0) */
 } lce_osc_opts;
 
 typedef struct {
@@ -104,6 +113,14 @@ typedef struct {
     double W_num_cycle;      /* the time integrator's dissipation per cycle [J] */
     double E_cycle;          /* mean of the largest E_kin per cycle [J] */
     double t_first, t_last;  /* the window analyzed [s] */
+    double freq_err_Hz;      /* error estimate of freq_Hz (see above); NaN when K < 2 */
+    double amp_err_m;        /* error estimate of amp_m; NaN when K < 2 */
+    double amp_limit_m;      /* the amplitude the envelope is heading to (NaN: unknown) */
+    double amp_limit_err_m;  /* its error estimate */
+    double settle_s;         /* estimated run time at which it is settled (NaN: settled,
+                              * or not estimable) */
+    double env_rate_per_s;   /* lambda of the envelope fit (NaN: no fit) */
+    double swing_m;          /* half range of y about its quadratic trend over the window */
 } lce_osc;
 
 /* Defaults above for a beam of length `scale` [m]; dissipative = 0. */
@@ -121,8 +138,10 @@ int lce_osc_analyze_num(const lce_osc_opts *o, int n, const double *t, const dou
                         const double *W_light, const double *W_diss, const double *W_num,
                         const double *E_kin, lce_osc *out);
 
-/* "static", "too_few_cycles", ... (the osc_state values of summary.tsv). */
+/* "static", "too_few_cycles", ... (the osc_state values of summary.tsv).  Settled:
+ * static, free_vibration, limit_cycle; the others are not (lce_osc_settled). */
 const char *lce_osc_state_name(lce_osc_state s);
+int lce_osc_settled(lce_osc_state s);
 
 /* ---- the final window of a run, recorded while it runs ------------------------------
  * Rows (t, y, E_kin and, with the ledger, W_light, W_diss, W_num) with t >= t_from, in

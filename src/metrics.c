@@ -24,6 +24,10 @@ void lce_osc_defaults(lce_osc_opts *o, double scale)
     o->envelope_tol = 1e-3;
     o->free_tol = 1e-3;
     o->dissipative = 0;
+    o->settle_tol = 1e-3;
+    o->rest_tol = 2e-4;
+    o->period_err = 0.0;
+    o->amp_err = 0.0;
 }
 
 int lce_osc_window_start(int n, const double *t, double frac)
@@ -45,8 +49,14 @@ const char *lce_osc_state_name(lce_osc_state s)
     case LCE_OSC_DECAYING: return "decaying";
     case LCE_OSC_FREE_VIBRATION: return "free_vibration";
     case LCE_OSC_LIMIT_CYCLE: return "limit_cycle";
+    case LCE_OSC_APPROACHING_CYCLE: return "approaching_cycle";
     }
     return "?";
+}
+
+int lce_osc_settled(lce_osc_state s)
+{
+    return s == LCE_OSC_STATIC || s == LCE_OSC_FREE_VIBRATION || s == LCE_OSC_LIMIT_CYCLE;
 }
 
 typedef struct {
@@ -120,21 +130,64 @@ static double lin_at(const series *s, const double *v, int i, double u)
     return v[i - 1] + w * (v[i] - v[i - 1]);
 }
 
+/* Per-cycle data (centre c_j, amplitude a_j, period P_j) in at most NSLOT slots: past
+ * NSLOT cycles the slots are merged in pairs (each then holds 2, 4, ... cycles), so the
+ * envelope fit and the scatter see every cycle (one a slot up to NSLOT cycles) in a
+ * fixed amount of stack, whatever the window holds. */
+#define NSLOT 512
+typedef struct {
+    int n, w;             /* slots used, cycles a full slot holds */
+    double cnt[NSLOT], st[NSLOT], sa[NSLOT], saa[NSLOT], sp[NSLOT], spp[NSLOT];
+} slots_t;
+
+static void slot_add(slots_t *z, double c, double a, double per)
+{
+    if (z->w < 1) z->w = 1;
+    if (z->n == 0 || z->cnt[z->n - 1] >= z->w) {
+        if (z->n == NSLOT) { /* merge pairs */
+            for (int i = 0; i < NSLOT / 2; i++) {
+                z->cnt[i] = z->cnt[2 * i] + z->cnt[2 * i + 1];
+                z->st[i] = z->st[2 * i] + z->st[2 * i + 1];
+                z->sa[i] = z->sa[2 * i] + z->sa[2 * i + 1];
+                z->saa[i] = z->saa[2 * i] + z->saa[2 * i + 1];
+                z->sp[i] = z->sp[2 * i] + z->sp[2 * i + 1];
+                z->spp[i] = z->spp[2 * i] + z->spp[2 * i + 1];
+            }
+            z->n = NSLOT / 2;
+            z->w *= 2;
+        }
+        int k = z->n++;
+        z->cnt[k] = z->st[k] = z->sa[k] = z->saa[k] = z->sp[k] = z->spp[k] = 0.0;
+    }
+    int k = z->n - 1;
+    z->cnt[k] += 1.0;
+    z->st[k] += c;
+    z->sa[k] += a;
+    z->saa[k] += a * a;
+    z->sp[k] += per;
+    z->spp[k] += per * per;
+}
+
 typedef struct {
     int K;                /* full cycles */
     int c0, cK;           /* first/last crossing: index of the sample ending its interval */
     double u0, uK;        /* first/last crossing time */
     double a_last;        /* amplitude of the last full cycle */
+    double c_last;        /* its centre */
     double sx, sy, sxx, sxy; /* least squares of ln a_j on c_j - u0 */
     double pm, pm2;       /* Welford mean and sum of squared deviations of the periods */
     double ecyc;          /* sum over cycles of the largest E_kin */
+    slots_t z;            /* the cycles, for the envelope fit and the scatter */
 } scan_t;
 
 /* One pass: crossings of `level` with band `band`, and the per-cycle sums. */
 static void scan(const series *s, double level, double band, scan_t *r)
 {
     const double *y = s->y;
-    *r = (scan_t){0};
+    r->K = r->c0 = r->cK = 0;
+    r->u0 = r->uK = r->a_last = r->c_last = r->sx = r->sy = r->sxx = r->sxy = r->pm = r->pm2 = r->ecyc = 0.0;
+    r->z.n = 0;
+    r->z.w = 1;
     r->c0 = -1;
     int armed = 0, cand = -1, prev = -1;
     double uprev = 0.0;
@@ -153,10 +206,12 @@ static void scan(const series *s, double level, double band, scan_t *r)
             double a = 0.5 * (mx - mn), x = 0.5 * (uprev + u) - r->u0, ly = log(a);
             r->K++;
             r->a_last = a;
+            r->c_last = 0.5 * (uprev + u);
             r->sx += x; r->sy += ly; r->sxx += x * x; r->sxy += x * ly;
             double per = u - uprev, d = per - r->pm;
             r->pm += d / r->K;
             r->pm2 += d * (per - r->pm);
+            slot_add(&r->z, r->c_last, a, per);
             if (s->ek) {
                 double e = s->ek[prev];
                 for (int k = prev; k < cand; k++) e = fmax(e, s->ek[k]);
@@ -182,11 +237,147 @@ static double cycle_mean(const series *s, const scan_t *r)
     return sum / (r->uK - r->u0);
 }
 
+/* ---- the envelope and the scatter ------------------------------------------------------ */
+
+/* Determinant of the symmetric 3x3 matrix m and, into inv (may be NULL), its inverse. */
+static double inv3(const double m[3][3], double inv[3][3])
+{
+    double c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1], c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2],
+           c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    double det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
+    if (!inv || det == 0.0) return det;
+    inv[0][0] = c00 / det; inv[1][0] = c01 / det; inv[2][0] = c02 / det;
+    inv[0][1] = (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det;
+    inv[1][1] = (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det;
+    inv[2][1] = (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det;
+    inv[0][2] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det;
+    inv[1][2] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det;
+    inv[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det;
+    return det;
+}
+
+/* Weighted least squares (weight: cycles a slot holds) of the slots' mean amplitude (per
+ * = 0) or mean period (per = 1) on the basis 1, x(t): x = e^{-lam (t - tr)}, or t - tr
+ * for lam = 0.  Fills *A, *c (value = A + c x) and returns the residual sum of squares
+ * over the cycles (a merged slot: its cycles' own scatter about their mean plus the
+ * mean's residual); INFINITY when the basis is degenerate. */
+static double fit2(const slots_t *z, int i0, int per, double tr, double lam, double *A, double *c)
+{
+    double sw = 0, sx = 0, sxx = 0, sy = 0, sxy = 0;
+    for (int i = i0; i < z->n; i++) {
+        double w = z->cnt[i], s = z->st[i] / w - tr, x = lam != 0.0 ? exp(-lam * s) : s;
+        double v = (per ? z->sp[i] : z->sa[i]) / w;
+        sw += w; sx += w * x; sxx += w * x * x; sy += w * v; sxy += w * x * v;
+    }
+    double den = sw * sxx - sx * sx;
+    if (!(den > 1e-14 * sw * sxx)) return INFINITY;
+    *c = (sw * sxy - sx * sy) / den;
+    *A = (sy - *c * sx) / sw;
+    double S = 0.0;
+    for (int i = i0; i < z->n; i++) {
+        double w = z->cnt[i], s = z->st[i] / w - tr, x = lam != 0.0 ? exp(-lam * s) : s;
+        double sum = per ? z->sp[i] : z->sa[i], sq = per ? z->spp[i] : z->saa[i], mean = sum / w;
+        double d = mean - (*A + *c * x);
+        S += w * d * d + (w > 1.0 ? fmax(0.0, sq - sum * mean) : 0.0);
+    }
+    return S;
+}
+
+/* The envelope a(t) = A + c e^{-lam (t - tr)} fitted to the cycles' amplitudes by variable
+ * projection: for each lam the linear fit (fit2), lam over a grid of lam T in +-[0.05, 40]
+ * (T the span of the cycle centres), then golden section about the best; the
+ * standard errors of A and c from the Jacobian (1, x, -c (t - tr) x) and the residual
+ * variance S / (K - 3). */
+typedef struct {
+    int ok;
+    double A, c, lam, sA, sc, S;
+} efit_t;
+
+#define NGRID 48
+static efit_t env_fit(const slots_t *z, int i0, double tr)
+{
+    efit_t f = {0, NAN, NAN, NAN, NAN, NAN, NAN};
+    double K = 0.0;
+    for (int i = i0; i < z->n; i++) K += z->cnt[i];
+    if (K < 6 || z->n - i0 < 6) return f;
+    double T = (z->st[z->n - 1] / z->cnt[z->n - 1] - z->st[i0] / z->cnt[i0]);
+    if (!(T > 0.0)) return f;
+    double best = INFINITY, mu_b = 0.0, g[2 * NGRID];
+    for (int k = 0; k < 2 * NGRID; k++) { /* -40 .. -0.05, 0.05 .. 40, geometric */
+        int j = k < NGRID ? NGRID - 1 - k : k - NGRID;
+        double mu = 0.05 * pow(800.0, (double)j / (NGRID - 1));
+        g[k] = k < NGRID ? -mu : mu;
+    }
+    int kb = -1;
+    for (int k = 0; k < 2 * NGRID; k++) {
+        double A, c, S = fit2(z, i0, 0, tr, g[k] / T, &A, &c);
+        if (S < best) { best = S; kb = k; }
+    }
+    if (kb < 0) return f;
+    double lo = g[kb > 0 ? kb - 1 : kb], hi = g[kb < 2 * NGRID - 1 ? kb + 1 : kb];
+    if (lo < 0.0 && hi > 0.0) { /* the grid's gap about 0: stay on the best's side */
+        if (g[kb] > 0.0) lo = 0.5 * g[kb];
+        else hi = 0.5 * g[kb];
+    }
+    const double gr = 0.6180339887498949;
+    double a = lo, b = hi, x1 = b - gr * (b - a), x2 = a + gr * (b - a), A, c;
+    double f1 = fit2(z, i0, 0, tr, x1 / T, &A, &c), f2 = fit2(z, i0, 0, tr, x2 / T, &A, &c);
+    for (int it = 0; it < 80 && b - a > 1e-9 * fabs(b); it++) {
+        if (f1 <= f2) { b = x2; x2 = x1; f2 = f1; x1 = b - gr * (b - a); f1 = fit2(z, i0, 0, tr, x1 / T, &A, &c); }
+        else { a = x1; x1 = x2; f1 = f2; x2 = a + gr * (b - a); f2 = fit2(z, i0, 0, tr, x2 / T, &A, &c); }
+    }
+    mu_b = f1 <= f2 ? x1 : x2;
+    if (fmin(f1, f2) > best) mu_b = g[kb];
+    f.lam = mu_b / T;
+    f.S = fit2(z, i0, 0, tr, f.lam, &f.A, &f.c);
+    if (!isfinite(f.S)) return f;
+    double N[3][3] = {{0}}, Ni[3][3];
+    for (int i = i0; i < z->n; i++) {
+        double w = z->cnt[i], s = z->st[i] / w - tr, x = exp(-f.lam * s);
+        double J[3] = {1.0, x, -f.c * s * x};
+        for (int p = 0; p < 3; p++)
+            for (int q = 0; q < 3; q++) N[p][q] += w * J[p] * J[q];
+    }
+    if (inv3(N, Ni) == 0.0) return f;
+    double s2 = f.S / (K - 3);
+    f.sA = sqrt(fmax(0.0, s2 * Ni[0][0]));
+    f.sc = sqrt(fmax(0.0, s2 * Ni[1][1]));
+    f.ok = isfinite(f.A) && isfinite(f.c) && isfinite(f.sA) && isfinite(f.sc);
+    return f;
+}
+
+/* Half range of y about its least-squares quadratic in t over the window. */
+static double swing(const series *s)
+{
+    const double *t = s->t, *y = s->y;
+    int n = s->n;
+    double tc = 0.5 * (t[0] + t[n - 1]), h = 0.5 * (t[n - 1] - t[0]);
+    double M[3][3] = {{0}}, Mi[3][3], b[3] = {0};
+    for (int i = 0; i < n; i++) {
+        double x = (t[i] - tc) / h, v[3] = {1.0, x, x * x};
+        for (int p = 0; p < 3; p++) {
+            b[p] += v[p] * y[i];
+            for (int q = 0; q < 3; q++) M[p][q] += v[p] * v[q];
+        }
+    }
+    double q[3] = {y[0], 0.0, 0.0};
+    if (n >= 3 && inv3(M, Mi) != 0.0)
+        for (int p = 0; p < 3; p++) q[p] = Mi[p][0] * b[0] + Mi[p][1] * b[1] + Mi[p][2] * b[2];
+    double mx = -INFINITY, mn = INFINITY;
+    for (int i = 0; i < n; i++) {
+        double x = (t[i] - tc) / h, d = y[i] - (q[0] + x * (q[1] + x * q[2]));
+        mx = fmax(mx, d);
+        mn = fmin(mn, d);
+    }
+    return 0.5 * (mx - mn);
+}
+
 static int inputs_ok(const lce_osc_opts *o, int n, const double *t, const double *y)
 {
     if (!o || !t || !y || n < 2) return 0;
     if (!(o->scale > 0) || !(o->static_tol >= 0) || !(o->hysteresis >= 0 && o->hysteresis < 1) ||
-        o->min_cycles < 2 || !(o->period_tol >= 0) || !(o->envelope_tol >= 0) || !(o->free_tol >= 0))
+        o->min_cycles < 2 || !(o->period_tol >= 0) || !(o->envelope_tol >= 0) || !(o->free_tol >= 0) ||
+        !(o->settle_tol > 0) || !(o->rest_tol >= 0) || !(o->period_err >= 0) || !(o->amp_err >= 0))
         return 0;
     for (int i = 0; i < n; i++) {
         if (!isfinite(t[i]) || !isfinite(y[i])) return 0;
@@ -216,12 +407,112 @@ int lce_osc_analyze(const lce_osc_opts *o, int n, const double *t, const double 
     return lce_osc_analyze_num(o, n, t, y, W_light, W_diss, NULL, E_kin, out);
 }
 
+/* The errors of freq and amp (metrics.h), from the cycles in r. */
+static void errors(const lce_osc_opts *o, const series *s, const scan_t *r, const efit_t *f, lce_osc *m)
+{
+    const int K = r->K;
+    if (K < 3) return;
+    const double P = (r->uK - r->u0) / K, span = r->uK - r->u0;
+    double A, b, Sp = fit2(&r->z, 0, 1, r->uK, 0.0, &A, &b);   /* P_j = A + b (c_j - u_K) */
+    if (!isfinite(Sp)) { Sp = r->pm2; b = 0.0; }
+    double sP = sqrt(Sp / (K - 2));
+    /* scatter (two standard errors of K periods), drift over the window, the model's */
+    m->freq_err_Hz = m->freq_Hz * (2.0 * sP / (P * sqrt((double)K)) + fabs(b) * 0.5 * span / P + o->period_err);
+    double Sa;
+    if (f->ok) Sa = f->S / (K - 3 > 0 ? K - 3 : 1);
+    else {
+        double c;
+        Sa = fit2(&r->z, 0, 0, r->uK, 0.0, &A, &c) / (K - 2);
+    }
+    double hmax = 0.0;
+    for (int i = 1; i < s->n; i++) hmax = fmax(hmax, s->t[i] - s->t[i - 1]);
+    double wh = 6.283185307179586 * m->freq_Hz * hmax;
+    double drift = isfinite(m->growth_per_s) ? fabs(m->growth_per_s) * m->amp_m * (m->t_last - r->c_last) : 0.0;
+    /* scatter (two standard deviations of a cycle about the envelope), the envelope's
+     * change from the last cycle to the window's end, the parabola's miss of a sampled
+     * sine's peak (at most A (w h)^4 / 16, test_metrics), the model's */
+    m->amp_err_m = 2.0 * sqrt(fmax(0.0, isfinite(Sa) ? Sa : 0.0)) + drift + m->amp_m * wh * wh * wh * wh / 16.0 + o->amp_err;
+}
+
+/* Where the envelope is heading: the fit over the window's cycles (F) and over those of
+ * its later half (H).  The approach need not be one exponential (a nonlinear one speeds
+ * up or slows down as it closes in), so a fit's limit has a bias that grows with how far
+ * back the fit reaches: extrapolated in that reach (Richardson, reach 1 and 1/2 -> 0),
+ * A = 2 A_H - A_F, with the correction |A_H - A_F| (plus two standard errors of A_H) as
+ * its error; the rate likewise, 2 lam_H - lam_F (lam_H if that is not above 0); the
+ * distance left D = (A_H + c_H) - A at the window's end.  Only where the window holds
+ * enough of the approach's curvature, lam W >= 1/2 (W the window): a fit that sees
+ * less of it extrapolates over more than two windows, and on oscill_sustained that gave
+ * limits off by twice the error the split of the window claims (docs/sweep.md). */
+typedef struct {
+    int ok;
+    double A, err, D, lam;
+} heading_t;
+
+#define CURVE_MIN 0.5
+static heading_t combine(const efit_t *F, const efit_t *H, double W)
+{
+    heading_t e = {0, NAN, NAN, NAN, NAN};
+    if (!(F->ok && H->ok && F->lam > 0.0 && H->lam > 0.0 && (F->c > 0.0) == (H->c > 0.0))) return e;
+    if (!(F->lam * W >= CURVE_MIN)) return e;
+    e.A = 2.0 * H->A - F->A;
+    e.err = fabs(H->A - F->A) + 2.0 * H->sA;
+    e.D = H->A + H->c - e.A;
+    e.lam = 2.0 * H->lam - F->lam > 0.0 ? 2.0 * H->lam - F->lam : H->lam;
+    e.ok = isfinite(e.A) && isfinite(e.err) && isfinite(e.D);
+    return e;
+}
+
+static void heading(const lce_osc_opts *o, const heading_t *e, lce_osc *m)
+{
+    const double thr = o->static_tol * o->scale;
+    /* an approach to a limit known better than the distance left to it */
+    const int seen = e->ok && e->err < fabs(e->D) && e->A > thr;
+    const double left = fabs(e->D);
+    m->env_rate_per_s = e->ok ? e->lam : NAN;
+    switch (m->state) {
+    case LCE_OSC_STATIC:
+        m->amp_limit_m = 0.0;
+        m->amp_limit_err_m = 0.0;
+        return;
+    case LCE_OSC_TOO_FEW_CYCLES:
+    case LCE_OSC_APERIODIC:
+        return;
+    case LCE_OSC_LIMIT_CYCLE:
+    case LCE_OSC_FREE_VIBRATION:
+        if (!(seen && left > o->settle_tol * e->A)) {
+            m->amp_limit_m = m->amp_m;
+            m->amp_limit_err_m = m->amp_err_m;
+            return;
+        }
+        m->state = e->D > 0.0 ? LCE_OSC_APPROACHING_CYCLE : LCE_OSC_GROWING;
+        break;
+    case LCE_OSC_GROWING:
+        if (!(seen && e->D < 0.0)) return;   /* no saturation in sight */
+        break;
+    case LCE_OSC_DECAYING:
+        if (!(seen && e->D > 0.0 && e->A - e->err > thr)) { /* to rest */
+            m->amp_limit_m = 0.0;
+            m->amp_limit_err_m = 0.0;
+            if (m->growth_per_s < 0.0 && m->amp_m > thr) m->settle_s = m->t_last + log(m->amp_m / thr) / -m->growth_per_s;
+            return;
+        }
+        m->state = LCE_OSC_APPROACHING_CYCLE;
+        break;
+    case LCE_OSC_APPROACHING_CYCLE:
+        break;
+    }
+    m->amp_limit_m = e->A;
+    m->amp_limit_err_m = e->err;
+    m->settle_s = m->t_last + fmax(0.0, log(left / (o->settle_tol * e->A))) / e->lam;
+}
+
 int lce_osc_analyze_num(const lce_osc_opts *o, int n, const double *t, const double *y,
                         const double *W_light, const double *W_diss, const double *W_num,
                         const double *E_kin, lce_osc *out)
 {
     *out = (lce_osc){LCE_OSC_STATIC, 0, NAN, NAN, NAN, NAN, 0.0, 0.0, NAN, NAN, NAN, NAN, NAN,
-                     n > 0 && t ? t[0] : NAN, n > 0 && t ? t[n - 1] : NAN};
+                     n > 0 && t ? t[0] : NAN, n > 0 && t ? t[n - 1] : NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
     if (!inputs_ok(o, n, t, y)) return LCE_EARG;
     series s = {n, t, y, W_light, W_diss, W_num, E_kin};
     double mx, mn, wmean = 0.0;
@@ -232,7 +523,11 @@ int lce_osc_analyze_num(const lce_osc_opts *o, int n, const double *t, const dou
     out->half_range_m = R;
     out->mean_m = wmean;
     out->amp_m = R;
-    if (R <= o->static_tol * o->scale) return LCE_OK;   /* static */
+    out->swing_m = swing(&s);
+    if (R <= o->static_tol * o->scale) { /* static */
+        out->amp_limit_m = out->amp_limit_err_m = 0.0;
+        return LCE_OK;
+    }
 
     scan_t r;
     double band = o->hysteresis * R;
@@ -256,6 +551,19 @@ int lce_osc_analyze_num(const lce_osc_opts *o, int n, const double *t, const dou
         out->period_cv = sqrt(r.pm2 / r.K) / r.pm;
     }
     out->state = classify(o, out, W_light && E_kin && r.K >= 1);
+    /* too few cycles, and what moves is the trend (a creeping mean), not a swing about it */
+    if (out->state == LCE_OSC_TOO_FEW_CYCLES && out->swing_m <= o->rest_tol * o->scale) out->state = LCE_OSC_STATIC;
+    efit_t f = env_fit(&r.z, 0, out->t_last), h = f;
+    if (f.ok) { /* the later half's slots */
+        const slots_t *z = &r.z;
+        double mid = 0.5 * (z->st[0] / z->cnt[0] + z->st[z->n - 1] / z->cnt[z->n - 1]);
+        int ih = 0;
+        while (ih < z->n && z->st[ih] / z->cnt[ih] < mid) ih++;
+        h = env_fit(z, ih, out->t_last);
+    }
+    heading_t e = combine(&f, &h, out->t_last - out->t_first);
+    errors(o, &s, &r, &f, out);
+    heading(o, &e, out);
     return LCE_OK;
 }
 

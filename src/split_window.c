@@ -114,6 +114,13 @@ void lce_split_window_finish(lce_split *s)
     lce_osc_defaults(&o, s->p->L);
     /* the model's physical dissipation (used only without the ledger) */
     o.dissipative = s->p->damping > 0.0 || s->p->eta > 0.0;
+    /* the discretization's part of the errors: the period error of the steps taken (and
+     * of the elements on a uniform mesh), as period_warning; the tip error tol L where
+     * tol judges the dynamics (lce_split_vib_applies) */
+    if (s->t > 0.0 && lce_split_omega1(s->p) > 0.0)
+        o.period_err = lce_split_period_steps(s->p, sqrt(s->st.dt3_sum / s->t)) +
+                       (s->p->mesh_grade == 1.0 ? lce_split_period_elements(s->n_s) : 0.0);
+    if (lce_split_vib_applies(s->p)) o.amp_err = s->p->tol * s->p->L;
     s->osc_rc = lce_osc_rec_analyze(s->win, &o, &s->osc);
     if (s->osc_rc == LCE_EARG && s->win->n < 2) s->osc_rc = LCE_OK; /* too_few_cycles, said so */
 }
@@ -123,13 +130,17 @@ int lce_split_window_summary(const lce_split *s, char *buf, size_t len)
     if (!s->win || s->osc_rc != LCE_OK) return 0;
     const lce_osc *m = &s->osc;
     return snprintf(buf, len,
-                    "osc_state\t%s\nosc_freq_Hz\t%.17g\nosc_amp_m\t%.17g\nosc_mean_m\t%.17g\n"
+                    "osc_state\t%s\nosc_freq_Hz\t%.17g\nosc_freq_err_Hz\t%.3g\nosc_amp_m\t%.17g\n"
+                    "osc_amp_err_m\t%.3g\nosc_amp_limit_m\t%.17g\nosc_amp_limit_err_m\t%.3g\n"
+                    "osc_settle_s\t%.6g\nosc_envelope_rate_per_s\t%.6g\nosc_swing_m\t%.6g\nosc_mean_m\t%.17g\n"
                     "osc_growth_per_s\t%.17g\nosc_cycles\t%d\nosc_growth_per_cycle\t%.17g\n"
                     "osc_period_cv\t%.17g\nosc_half_range_m\t%.17g\nosc_W_light_cycle_J\t%.17g\n"
                     "osc_W_diss_cycle_J\t%.17g\nosc_W_num_cycle_J\t%.17g\nosc_E_cycle_J\t%.17g\n"
                     "osc_window_s\t%.17g %.17g\n"
                     "osc_window_rows\t%ld%s\nosc_ledger\t%s\n",
-                    lce_osc_state_name(m->state), m->freq_Hz, m->amp_m, m->mean_m, m->growth_per_s,
+                    lce_osc_state_name(m->state), m->freq_Hz, m->freq_err_Hz, m->amp_m, m->amp_err_m,
+                    m->amp_limit_m, m->amp_limit_err_m, m->settle_s, m->env_rate_per_s, m->swing_m, m->mean_m,
+                    m->growth_per_s,
                     m->cycles, m->growth_per_cycle, m->period_cv, m->half_range_m, m->W_light_cycle,
                     m->W_diss_cycle, m->W_num_cycle, m->E_cycle, m->t_first, m->t_last, s->win->n,
                     s->win->dropped ? " (the window's first rows dropped: see warnings)" : "",
