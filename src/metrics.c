@@ -412,12 +412,13 @@ static void errors(const lce_osc_opts *o, const series *s, const scan_t *r, cons
 {
     const int K = r->K;
     if (K < 3) return;
-    const double P = (r->uK - r->u0) / K, span = r->uK - r->u0;
+    const double P = (r->uK - r->u0) / K, reach = m->t_last - 0.5 * (r->u0 + r->uK);
     double A, b, Sp = fit2(&r->z, 0, 1, r->uK, 0.0, &A, &b);   /* P_j = A + b (c_j - u_K) */
     if (!isfinite(Sp)) { Sp = r->pm2; b = 0.0; }
     double sP = sqrt(Sp / (K - 2));
-    /* scatter (two standard errors of K periods), drift over the window, the model's */
-    m->freq_err_Hz = m->freq_Hz * (2.0 * sP / (P * sqrt((double)K)) + fabs(b) * 0.5 * span / P + o->period_err);
+    /* scatter (two standard errors of K periods), the drift from the crossings' middle
+     * (where the mean is) to the window's end, the model's */
+    m->freq_err_Hz = m->freq_Hz * (2.0 * sP / (P * sqrt((double)K)) + fabs(b) * reach / P + o->period_err);
     double Sa;
     if (f->ok) Sa = f->S / (K - 3 > 0 ? K - 3 : 1);
     else {

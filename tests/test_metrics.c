@@ -253,7 +253,7 @@ END_TEST
 START_TEST(observed_order)
 {
     const int Ns[4] = {12, 24, 48, 96};
-    double ef[4], ea[4];
+    double ef[4], ea[4], wa[4] = {0};
     lce_osc_opts o;
     lce_osc_defaults(&o, L);
     for (int k = 0; k < 4; k++) {
@@ -266,10 +266,14 @@ START_TEST(observed_order)
             ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
             ef[k] = fmax(ef[k], fabs(r.freq_Hz / F - 1));
             ea[k] = fmax(ea[k], fabs(r.amp_m / A - 1));
+            /* the stated errors bound these (the parabola's miss: A (w h)^4 / 16) */
+            ck_assert_double_le(fabs(r.freq_Hz - F), r.freq_err_Hz);
+            ck_assert_double_le(fabs(r.amp_m - A), r.amp_err_m);
+            wa[k] = fmax(wa[k], fabs(r.amp_m - A) / r.amp_err_m);
         }
     }
     for (int k = 0; k < 4; k++)
-        fprintf(stderr, "N %3d: freq err %.3e  amp err %.3e\n", Ns[k], ef[k], ea[k]);
+        fprintf(stderr, "N %3d: freq err %.3e  amp err %.3e (%.2f of the stated)\n", Ns[k], ef[k], ea[k], wa[k]);
     double pf = log(ef[0] / ef[2]) / log(4.0), pa = log(ea[0] / ea[2]) / log(4.0);
     fprintf(stderr, "observed order (N 12 -> 48): freq %.2f  amp %.2f\n", pf, pa);
     /* the cubic's error term is y'''' dt^4, and y'''' of a sine vanishes at its center
@@ -277,6 +281,158 @@ START_TEST(observed_order)
     ck_assert(pf > 4.5 && pf < 6.5);
     ck_assert(pa > 3.5 && pa < 4.5);
     ck_assert(ef[1] < 3e-7 && ea[1] < 2e-4);
+}
+END_TEST
+
+/* y = M + (Ainf + c e^{-t/tau}) sin(2 pi F t - pi/2) at n samples t = t0 + i dt. */
+static int sample_approach(double t0, double dt, int n, double Ainf, double c, double tau)
+{
+    for (int i = 0; i < n; i++) {
+        T[i] = t0 + i * dt;
+        Y[i] = M + (Ainf + c * exp(-T[i] / tau)) * sin(2 * M_PI * F * T[i] - M_PI / 2);
+    }
+    return n;
+}
+
+/* The envelope's own approach, A(t) = Ainf + c e^{-t/tau} over 2 s (37 cycles), tau = 2 s
+ * (lam W = 1): from above the state is approaching_cycle, from below growing, both not
+ * settled; the limit within its stated error of Ainf, and the settle time within 2 % of
+ * the exact tau ln(|c| / (settle_tol Ainf)) (the envelope of this signal is one exponential,
+ * so the extrapolation over the fit's reach has nothing to correct: the error is the
+ * fit's own). */
+START_TEST(approach_to_a_cycle)
+{
+    lce_osc_opts o;
+    lce_osc_defaults(&o, L);
+    o.dissipative = 1;
+    const double Ainf = 1e-3, tau = 2.0, cs[2] = {0.2e-3, -0.3e-3};
+    for (int k = 0; k < 2; k++) {
+        int n = sample_approach(0.0, 1e-3, 2001, Ainf, cs[k], tau);
+        lce_osc r;
+        ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+        double ts = tau * log(fabs(cs[k]) / (o.settle_tol * Ainf));
+        fprintf(stderr, "approach c = %+.1e: %s, limit %.7e +- %.2e (exact %.7e), rate %.5f/s (exact %.5f), "
+                "settle %.4f s (exact %.4f), amp %.6e +- %.2e\n", cs[k], lce_osc_state_name(r.state), r.amp_limit_m,
+                r.amp_limit_err_m, Ainf, r.env_rate_per_s, 1 / tau, r.settle_s, ts, r.amp_m, r.amp_err_m);
+        ck_assert_int_eq(r.state, cs[k] > 0 ? LCE_OSC_APPROACHING_CYCLE : LCE_OSC_GROWING);
+        ck_assert(!lce_osc_settled(r.state));
+        ck_assert_double_le(fabs(r.amp_limit_m - Ainf), r.amp_limit_err_m);
+        ck_assert_double_lt(r.amp_limit_err_m, 1e-3 * Ainf);   /* and it says something */
+        ck_assert_double_eq_tol(r.env_rate_per_s * tau, 1.0, 2e-2);
+        ck_assert_double_eq_tol(r.settle_s / ts, 1.0, 2e-2);
+        /* the amplitude at the window's end (the envelope there) within its error */
+        double a_end = Ainf + cs[k] * exp(-T[n - 1] / tau);
+        ck_assert_double_le(fabs(r.amp_m - a_end), r.amp_err_m);
+    }
+    /* slow enough that the growth a cycle, 5.3e-4, is inside envelope_tol (the former
+     * rule: limit_cycle), but 1.1 % away from the limit at the window's end: not settled */
+    int n = sample_approach(0.0, 1e-3, 2001, Ainf, 0.03e-3, tau);
+    lce_osc r;
+    ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    fprintf(stderr, "slow approach: growth %.2e a cycle: %s, limit %.6e\n", r.growth_per_cycle,
+            lce_osc_state_name(r.state), r.amp_limit_m);
+    ck_assert_double_lt(fabs(r.growth_per_cycle), o.envelope_tol);
+    ck_assert_int_eq(r.state, LCE_OSC_APPROACHING_CYCLE);
+    ck_assert_double_le(fabs(r.amp_limit_m - Ainf), r.amp_limit_err_m);
+    /* within settle_tol of the limit: settled, the limit is the amplitude */
+    n = sample_approach(0.0, 1e-3, 2001, Ainf, 0.2e-3 * exp(-8.0), tau);
+    ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    ck_assert_int_eq(r.state, LCE_OSC_LIMIT_CYCLE);
+    ck_assert(r.amp_limit_m == r.amp_m && isnan(r.settle_s));
+}
+END_TEST
+
+/* A pure exponential decay heads to rest: decaying, limit 0, settled (static) once the
+ * amplitude is below static_tol L, at t = ln(A / (static_tol L)) / 0.5 = 24.41 s; a pure
+ * exponential growth: growing, nothing to head to (NaN). */
+START_TEST(decay_to_rest_and_unbounded_growth)
+{
+    lce_osc_opts o;
+    lce_osc_defaults(&o, L);
+    lce_osc r;
+    int n = sample(0.0, 1e-3, 2001, -0.5, -M_PI / 2);
+    ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    double ts = log(A / (o.static_tol * L)) / 0.5;
+    fprintf(stderr, "decay to rest: %s, limit %g, settle %.4f s (exact %.4f)\n", lce_osc_state_name(r.state),
+            r.amp_limit_m, r.settle_s, ts);
+    ck_assert_int_eq(r.state, LCE_OSC_DECAYING);
+    ck_assert(r.amp_limit_m == 0.0);
+    ck_assert_double_eq_tol(r.settle_s / ts, 1.0, 2e-3);
+    n = sample(0.0, 1e-3, 2001, 0.5, -M_PI / 2);
+    ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    ck_assert_int_eq(r.state, LCE_OSC_GROWING);
+    ck_assert(isnan(r.amp_limit_m) && isnan(r.settle_s));
+}
+END_TEST
+
+/* The stated errors bound the actual ones and are not far above them: a steady sine
+ * with white noise of 1 % of A on y (10 seeds), and a frequency that drifts by 1 % over
+ * the window (the window mean against the end's frequency).  Also the model's part:
+ * period_err and amp_err add as given. */
+START_TEST(errors_bound_the_error)
+{
+    lce_osc_opts o;
+    lce_osc_defaults(&o, L);
+    lce_osc r;
+    double wf = 0.0, wa = 0.0, rf = INFINITY, ra = INFINITY;
+    for (int seed = 0; seed < 10; seed++) {
+        lcg = 1000 + seed;
+        int n = sample(0.0, 1e-3, 2001, 0.0, -M_PI / 2 + 0.3 * seed);
+        for (int i = 0; i < n; i++) Y[i] += 1e-2 * A * unif();
+        ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+        double ef = fabs(r.freq_Hz - F), ea = fabs(r.amp_m - A);
+        wf = fmax(wf, ef / r.freq_err_Hz);
+        wa = fmax(wa, ea / r.amp_err_m);
+        rf = fmin(rf, r.freq_err_Hz);
+        ra = fmin(ra, r.amp_err_m);
+        ck_assert_double_le(ef, r.freq_err_Hz);
+        ck_assert_double_le(ea, r.amp_err_m);
+    }
+    fprintf(stderr, "sine + 1%% noise, 10 seeds: worst error / stated: freq %.2f, amp %.2f; smallest stated "
+            "%.2e Hz, %.2e m\n", wf, wa, rf, ra);
+    /* the noise's scatter of a cycle's extremes is ~1 % of A, the frequency's ~1e-4 */
+    ck_assert_double_lt(ra, 0.05 * A);
+    ck_assert_double_lt(rf, 1e-3 * F);
+    /* frequency F (1 + 0.01 t / 2) over 2 s: the window's mean is 0.5 % below the end's */
+    for (int i = 0; i < 2001; i++) {
+        T[i] = 1e-3 * i;
+        Y[i] = M + A * sin(2 * M_PI * F * (T[i] + 0.005 * T[i] * T[i] / 2.0) - M_PI / 2);
+    }
+    ck_assert_int_eq(lce_osc_analyze(&o, 2001, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    double f_end = F * (1.0 + 0.005 * T[2000]);
+    fprintf(stderr, "drifting frequency: %.6f Hz +- %.2e, at the end %.6f Hz\n", r.freq_Hz, r.freq_err_Hz, f_end);
+    ck_assert_double_le(fabs(r.freq_Hz - f_end), r.freq_err_Hz);
+    ck_assert_double_lt(r.freq_err_Hz, 2.5 * fabs(r.freq_Hz - f_end));
+    double e0 = r.freq_err_Hz, a0 = r.amp_err_m;
+    o.period_err = 1e-3;
+    o.amp_err = 1e-7;
+    ck_assert_int_eq(lce_osc_analyze(&o, 2001, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    ck_assert_double_eq_tol(r.freq_err_Hz - e0, 1e-3 * r.freq_Hz, 1e-12);
+    ck_assert_double_eq_tol(r.amp_err_m - a0, 1e-7, 1e-15);
+}
+END_TEST
+
+/* A beam at rest whose mean creeps (bending on under the light), with a wiggle of
+ * 0.3 um about the trend: too few cycles, nothing that swings: static.  A wiggle of 3 um
+ * is more than rest_tol L (1 um): too_few_cycles. */
+START_TEST(creeping_rest_is_static)
+{
+    lce_osc_opts o;
+    lce_osc_defaults(&o, L);
+    lce_osc r;
+    const double wig[2] = {0.3e-6, 3e-6};
+    for (int k = 0; k < 2; k++) {
+        for (int i = 0; i < 2001; i++) {
+            T[i] = 8.0 + 1e-3 * i;
+            Y[i] = M + 2e-4 * (T[i] - 8.0) - 3e-5 * (T[i] - 8.0) * (T[i] - 8.0) + wig[k] * sin(2 * M_PI * 0.7 * T[i]);
+        }
+        ck_assert_int_eq(lce_osc_analyze(&o, 2001, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+        fprintf(stderr, "creep + %.1e m wiggle: %s, half range %.3e m, swing %.3e m\n", wig[k],
+                lce_osc_state_name(r.state), r.half_range_m, r.swing_m);
+        ck_assert_double_gt(r.half_range_m, 1e2 * o.rest_tol * L);
+        ck_assert_double_eq_tol(r.swing_m, wig[k], 0.05 * wig[k]);
+        ck_assert_int_eq(r.state, k ? LCE_OSC_TOO_FEW_CYCLES : LCE_OSC_STATIC);
+    }
 }
 END_TEST
 
@@ -294,6 +450,10 @@ int main(void)
     tcase_add_test(tc, ledger);
     tcase_add_test(tc, window_start);
     tcase_add_test(tc, observed_order);
+    tcase_add_test(tc, approach_to_a_cycle);
+    tcase_add_test(tc, decay_to_rest_and_unbounded_growth);
+    tcase_add_test(tc, errors_bound_the_error);
+    tcase_add_test(tc, creeping_rest_is_static);
     suite_add_tcase(s, tc);
     return check_run(s);
 }
