@@ -170,13 +170,97 @@ START_TEST(tip_vy_is_the_tip_velocity)
 }
 END_TEST
 
+/* ---- points that have not settled (issue 22) ------------------------------------------ */
+
+/* The metrics of the rows of the run's window (s->win, in time order after the run) in [a, b]. */
+static void window_of(const lce_osc_rec *r, double L, double a, double b, lce_osc *m)
+{
+    int i0 = 0, i1 = (int)r->n;
+    while (i0 < r->n && r->t[i0] < a - 1e-9) i0++;
+    while (i1 > i0 && r->t[i1 - 1] > b + 1e-9) i1--;
+    lce_osc_opts oo;
+    lce_osc_defaults(&oo, L);
+    oo.dissipative = 1;
+    ck_assert_int_eq(lce_osc_analyze(&oo, i1 - i0, r->t + i0, r->y + i0, r->wl + i0, r->wd + i0, r->ek + i0, m),
+                     LCE_OK);
+}
+
+/* A point of oscill_sustained run to t_long: the metrics of the window [t_at - W, t_at]
+ * (what a run with t_end = t_at says) against the truth of the long run: the limit =
+ * the amplitude over its last W; the settle time = the first end t of a window
+ * [t - W, t] (t on a 0.25-s grid) from which every later window is settled. */
+static void unsettled_point(const char *alpha, const char *J, double t_at, double W, double t_long,
+                            lce_osc_state want)
+{
+    lce_params p;
+    load(&p, "oscill_sustained");
+    set(&p, alpha);
+    set(&p, J);
+    set(&p, "dt_shape=0");
+    char kv[64];
+    snprintf(kv, sizeof kv, "t_end=%.17g", t_long);
+    set(&p, kv);
+    snprintf(kv, sizeof kv, "metrics_window=%.17g", (t_long - t_at + W) / t_long);
+    set(&p, kv);
+    lce_split *s = lce_split_alloc(&p, NULL);
+    ck_assert_ptr_nonnull(s);
+    mk_tmp();
+    ck_assert_int_eq(run_into(s, tmpdir, NULL), LCE_OK);
+    rm_tmp();
+    const lce_osc_rec *r = s->win;
+    ck_assert_int_eq(r->dropped, 0);
+    lce_osc m, end;
+    window_of(r, p.L, t_at - W, t_at, &m);
+    window_of(r, p.L, t_long - W, t_long, &end);
+    double ts = NAN;
+    for (double t = t_long; t >= t_at; t -= 0.25) {
+        lce_osc w;
+        window_of(r, p.L, t - W, t, &w);
+        if (!lce_osc_settled(w.state)) break;
+        ts = t;
+    }
+    fprintf(stderr, "oscill_sustained %s %s at %g s (window %g s): %s, amplitude %.6e +- %.1e m heading to "
+            "%.6e +- %.1e m, settled at %.2f s (envelope rate %.4f/s); the run to %g s: %s, %.6e m, "
+            "settled from %.2f s: limit off by %.2e m (%.2f of the stated), settle time off by %.2f s "
+            "(%.0f%% of the time left)\n", alpha, J, t_at, W, lce_osc_state_name(m.state), m.amp_m, m.amp_err_m,
+            m.amp_limit_m, m.amp_limit_err_m, m.settle_s, m.env_rate_per_s, t_long,
+            lce_osc_state_name(end.state), end.amp_m, ts, m.amp_limit_m - end.amp_m,
+            fabs(m.amp_limit_m - end.amp_m) / m.amp_limit_err_m, m.settle_s - ts,
+            100 * fabs(m.settle_s - ts) / (ts - t_at));
+    ck_assert_int_eq(m.state, want);
+    ck_assert(!lce_osc_settled(m.state));
+    ck_assert_int_eq(end.state, LCE_OSC_LIMIT_CYCLE);
+    ck_assert(isfinite(ts) && ts > t_at);
+    ck_assert_double_le(fabs(m.amp_limit_m - end.amp_m), m.amp_limit_err_m);
+    ck_assert_double_lt(m.amp_limit_err_m, 0.5 * fabs(m.amp_limit_m - m.amp_m));   /* it says something */
+    ck_assert_double_le(fabs(m.settle_s - ts), 0.25 * (ts - t_at));
+    lce_split_free(s);
+}
+
+START_TEST(approach_from_above_is_not_settled)
+{
+    /* issue 22: at 10 s this point said "decaying 0.422 mm"; run for 60 s it is a limit
+     * cycle of 0.402 mm at 18.75 Hz (stability: the equilibrium is unstable there) */
+    unsettled_point("alpha=1.2537", "J=5848", 10.0, 2.0, 30.0, LCE_OSC_APPROACHING_CYCLE);
+}
+END_TEST
+
+START_TEST(growth_toward_a_cycle_is_not_settled)
+{
+    /* growing at 20 s (0.440 mm), the cycle 0.4627 mm */
+    unsettled_point("alpha=1.5708", "J=3162.28", 20.0, 4.0, 48.0, LCE_OSC_GROWING);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("sustained");
     TCase *c = tcase_create("limit cycle");
-    tcase_set_timeout(c, 120);
+    tcase_set_timeout(c, 300);
     tcase_add_test(c, two_starts_one_limit_cycle_light_work_equals_dissipation);
     tcase_add_test(c, tip_vy_is_the_tip_velocity);
+    tcase_add_test(c, approach_from_above_is_not_settled);
+    tcase_add_test(c, growth_toward_a_cycle_is_not_settled);
     suite_add_tcase(s, c);
     return s;
 }
