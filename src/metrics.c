@@ -407,34 +407,6 @@ int lce_osc_analyze(const lce_osc_opts *o, int n, const double *t, const double 
     return lce_osc_analyze_num(o, n, t, y, W_light, W_diss, NULL, E_kin, out);
 }
 
-/* The errors of freq and amp (metrics.h), from the cycles in r. */
-static void errors(const lce_osc_opts *o, const series *s, const scan_t *r, const efit_t *f, lce_osc *m)
-{
-    const int K = r->K;
-    if (K < 3) return;
-    const double P = (r->uK - r->u0) / K, reach = m->t_last - 0.5 * (r->u0 + r->uK);
-    double A, b, Sp = fit2(&r->z, 0, 1, r->uK, 0.0, &A, &b);   /* P_j = A + b (c_j - u_K) */
-    if (!isfinite(Sp)) { Sp = r->pm2; b = 0.0; }
-    double sP = sqrt(Sp / (K - 2));
-    /* scatter (two standard errors of K periods), the drift from the crossings' middle
-     * (where the mean is) to the window's end, the model's */
-    m->freq_err_Hz = m->freq_Hz * (2.0 * sP / (P * sqrt((double)K)) + fabs(b) * reach / P + o->period_err);
-    double Sa;
-    if (f->ok) Sa = f->S / (K - 3 > 0 ? K - 3 : 1);
-    else {
-        double c;
-        Sa = fit2(&r->z, 0, 0, r->uK, 0.0, &A, &c) / (K - 2);
-    }
-    double hmax = 0.0;
-    for (int i = 1; i < s->n; i++) hmax = fmax(hmax, s->t[i] - s->t[i - 1]);
-    double wh = 6.283185307179586 * m->freq_Hz * hmax;
-    double drift = isfinite(m->growth_per_s) ? fabs(m->growth_per_s) * m->amp_m * (m->t_last - r->c_last) : 0.0;
-    /* scatter (two standard deviations of a cycle about the envelope), the envelope's
-     * change from the last cycle to the window's end, the parabola's miss of a sampled
-     * sine's peak (at most A (w h)^4 / 16, test_metrics), the model's */
-    m->amp_err_m = 2.0 * sqrt(fmax(0.0, isfinite(Sa) ? Sa : 0.0)) + drift + m->amp_m * wh * wh * wh * wh / 16.0 + o->amp_err;
-}
-
 /* Where the envelope is heading: the fit over the window's cycles (F) and over those of
  * its later half (H).  The approach need not be one exponential (a nonlinear one speeds
  * up or slows down as it closes in), so a fit's limit has a bias that grows with how far
@@ -464,6 +436,34 @@ static heading_t combine(const efit_t *F, const efit_t *H, double W)
     return e;
 }
 
+/* The errors of freq and amp (metrics.h), from the cycles in r. */
+static void errors(const lce_osc_opts *o, const series *s, const scan_t *r, const efit_t *f, lce_osc *m)
+{
+    const int K = r->K;
+    if (K < 3) return;
+    const double P = (r->uK - r->u0) / K, reach = m->t_last - 0.5 * (r->u0 + r->uK);
+    double A, b, Sp = fit2(&r->z, 0, 1, r->uK, 0.0, &A, &b);   /* P_j = A + b (c_j - u_K) */
+    if (!isfinite(Sp)) { Sp = r->pm2; b = 0.0; }
+    double sP = sqrt(Sp / (K - 2));
+    /* scatter (two standard errors of K periods), the drift from the crossings' middle
+     * (where the mean is) to the window's end, the model's */
+    m->freq_err_Hz = m->freq_Hz * (2.0 * sP / (P * sqrt((double)K)) + fabs(b) * reach / P + o->period_err);
+    double Sa;
+    if (f->ok) Sa = f->S / (K - 3 > 0 ? K - 3 : 1);
+    else {
+        double c;
+        Sa = fit2(&r->z, 0, 0, r->uK, 0.0, &A, &c) / (K - 2);
+    }
+    double hmax = 0.0;
+    for (int i = 1; i < s->n; i++) hmax = fmax(hmax, s->t[i] - s->t[i - 1]);
+    double wh = 6.283185307179586 * m->freq_Hz * hmax;
+    double drift = isfinite(m->growth_per_s) ? fabs(m->growth_per_s) * m->amp_m * (m->t_last - r->c_last) : 0.0;
+    /* scatter (two standard deviations of a cycle about the envelope), the envelope's
+     * change from the last cycle to the window's end, the parabola's miss of a sampled
+     * sine's peak (at most A (w h)^4 / 16, test_metrics), the model's */
+    m->amp_err_m = 2.0 * sqrt(fmax(0.0, isfinite(Sa) ? Sa : 0.0)) + drift + m->amp_m * wh * wh * wh * wh / 16.0 + o->amp_err;
+}
+
 static void heading(const lce_osc_opts *o, const heading_t *e, lce_osc *m)
 {
     const double thr = o->static_tol * o->scale;
@@ -481,9 +481,12 @@ static void heading(const lce_osc_opts *o, const heading_t *e, lce_osc *m)
         return;
     case LCE_OSC_LIMIT_CYCLE:
     case LCE_OSC_FREE_VIBRATION:
-        if (!(seen && left > o->settle_tol * e->A)) {
+        if (!(seen && left > o->settle_tol * e->A)) { /* settled: the cycle is this one, */
             m->amp_limit_m = m->amp_m;
-            m->amp_limit_err_m = m->amp_err_m;
+            /* give or take what is left of the approach (the fit's limit and its error), or
+             * without a fit, one more window of the envelope's measured growth */
+            m->amp_limit_err_m = m->amp_err_m + (e->ok ? fabs(m->amp_m - e->A) + e->err
+                                                       : fabs(m->growth_per_s) * m->amp_m * (m->t_last - m->t_first));
             return;
         }
         m->state = e->D > 0.0 ? LCE_OSC_APPROACHING_CYCLE : LCE_OSC_GROWING;

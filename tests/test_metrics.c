@@ -402,7 +402,7 @@ START_TEST(errors_bound_the_error)
     double f_end = F * (1.0 + 0.005 * T[2000]);
     fprintf(stderr, "drifting frequency: %.6f Hz +- %.2e, at the end %.6f Hz\n", r.freq_Hz, r.freq_err_Hz, f_end);
     ck_assert_double_le(fabs(r.freq_Hz - f_end), r.freq_err_Hz);
-    ck_assert_double_lt(r.freq_err_Hz, 2.5 * fabs(r.freq_Hz - f_end));
+    ck_assert_double_lt(r.freq_err_Hz, 1.02 * fabs(r.freq_Hz - f_end));   /* the drift is all of it */
     double e0 = r.freq_err_Hz, a0 = r.amp_err_m;
     o.period_err = 1e-3;
     o.amp_err = 1e-7;

@@ -173,14 +173,15 @@ END_TEST
 /* ---- points that have not settled (issue 22) ------------------------------------------ */
 
 /* The metrics of the rows of the run's window (s->win, in time order after the run) in [a, b]. */
-static void window_of(const lce_osc_rec *r, double L, double a, double b, lce_osc *m)
+static void window_of(const lce_osc_rec *r, const lce_params *p, double a, double b, lce_osc *m)
 {
     int i0 = 0, i1 = (int)r->n;
     while (i0 < r->n && r->t[i0] < a - 1e-9) i0++;
     while (i1 > i0 && r->t[i1 - 1] > b + 1e-9) i1--;
     lce_osc_opts oo;
-    lce_osc_defaults(&oo, L);
+    lce_osc_defaults(&oo, p->L);
     oo.dissipative = 1;
+    oo.period_err = lce_split_period_steps(p, p->dt);   /* as the run states it (split_window.c) */
     ck_assert_int_eq(lce_osc_analyze(&oo, i1 - i0, r->t + i0, r->y + i0, r->wl + i0, r->wd + i0, r->ek + i0, m),
                      LCE_OK);
 }
@@ -210,12 +211,12 @@ static void unsettled_point(const char *alpha, const char *J, double t_at, doubl
     const lce_osc_rec *r = s->win;
     ck_assert_int_eq(r->dropped, 0);
     lce_osc m, end;
-    window_of(r, p.L, t_at - W, t_at, &m);
-    window_of(r, p.L, t_long - W, t_long, &end);
+    window_of(r, &p, t_at - W, t_at, &m);
+    window_of(r, &p, t_long - W, t_long, &end);
     double ts = NAN;
     for (double t = t_long; t >= t_at; t -= 0.25) {
         lce_osc w;
-        window_of(r, p.L, t - W, t, &w);
+        window_of(r, &p, t - W, t, &w);
         if (!lce_osc_settled(w.state)) break;
         ts = t;
     }
@@ -234,6 +235,17 @@ static void unsettled_point(const char *alpha, const char *J, double t_at, doubl
     ck_assert_double_le(fabs(m.amp_limit_m - end.amp_m), m.amp_limit_err_m);
     ck_assert_double_lt(m.amp_limit_err_m, 0.5 * fabs(m.amp_limit_m - m.amp_m));   /* it says something */
     ck_assert_double_le(fabs(m.settle_s - ts), 0.25 * (ts - t_at));
+    /* settled, one window before the end: the cycle's amplitude (amp_limit) and the
+     * frequency within their stated errors of the end's (the frequency's as the run
+     * states it, with the steps' period error) */
+    lce_osc pre;
+    window_of(r, &p, t_long - 2 * W, t_long - W, &pre);
+    fprintf(stderr, "  settled window [%g, %g] s: %s, cycle %.7e +- %.1e m, %.6f +- %.1e Hz; the end's %.7e m, "
+            "%.6f Hz\n", t_long - 2 * W, t_long - W, lce_osc_state_name(pre.state), pre.amp_limit_m,
+            pre.amp_limit_err_m, pre.freq_Hz, pre.freq_err_Hz, end.amp_m, end.freq_Hz);
+    ck_assert_int_eq(pre.state, LCE_OSC_LIMIT_CYCLE);
+    ck_assert_double_le(fabs(pre.amp_limit_m - end.amp_m), pre.amp_limit_err_m);
+    ck_assert_double_le(fabs(pre.freq_Hz - end.freq_Hz), pre.freq_err_Hz);
     lce_split_free(s);
 }
 

@@ -159,6 +159,37 @@ START_TEST(oscill_against_the_bench_definitions)
 }
 END_TEST
 
+START_TEST(frequency_error_bounds_a_refined_run)
+{
+    /* oscill to 4 s (still growing, 0.1 %/s) and the same with half the step and twice
+     * the elements: the frequency of the last 0.8 s within osc_freq_err_Hz, which holds
+     * the steps' period error (w1 dt)^2/12 = 2.9e-4 (split_tol.c) besides the window's
+     * scatter and drift; the stated error is also not above 1e-3 of the frequency */
+    lce_params p;
+    const char *base[] = {"t_end=4", NULL};
+    const char *fine[] = {"t_end=4", "dt=2.5e-4", "n_s=40", NULL};
+    lce_split *a = run_scene(&p, "oscill", base, "base");
+    lce_split *b = run_scene(&p, "oscill", fine, "fine");
+    lce_osc ma, mb;
+    ck_assert_int_eq(lce_split_metrics(a, &ma), LCE_OK);
+    ck_assert_int_eq(lce_split_metrics(b, &mb), LCE_OK);
+    fprintf(stderr, "oscill 4 s: %.6f +- %.2e Hz, refined %.6f +- %.2e Hz: off by %.2e Hz (%.2f of the stated); "
+            "amplitude %.6e +- %.1e m, refined %.6e m: off by %.1e m (the amplitude's discretization error, "
+            "not in osc_amp_err_m where tol does not judge the run)\n", ma.freq_Hz, ma.freq_err_Hz, mb.freq_Hz,
+            mb.freq_err_Hz, ma.freq_Hz - mb.freq_Hz, fabs(ma.freq_Hz - mb.freq_Hz) / ma.freq_err_Hz, ma.amp_m,
+            ma.amp_err_m, mb.amp_m, ma.amp_m - mb.amp_m);
+    ck_assert_double_le(fabs(ma.freq_Hz - mb.freq_Hz), ma.freq_err_Hz);
+    ck_assert_double_lt(ma.freq_err_Hz, 1e-3 * ma.freq_Hz);
+    ck_assert_double_lt(mb.freq_err_Hz, ma.freq_err_Hz);   /* the finer run claims less */
+    char *sum = summary_of("base");
+    ck_assert(strstr(sum, "\nosc_freq_err_Hz\t") && strstr(sum, "\nosc_amp_err_m\t") &&
+              strstr(sum, "\nosc_amp_limit_m\t") && strstr(sum, "\nosc_settle_s\t"));
+    free(sum);
+    lce_split_free(a);
+    lce_split_free(b);
+}
+END_TEST
+
 START_TEST(damped_free_vibration_decays_at_half_the_damping_rate)
 {
     /* Light off: the released arc swings freely.  The viscous force -c rho A v is
@@ -260,6 +291,7 @@ int main(void)
     tcase_add_test(tc, ring_keeps_the_last_rows_in_order);
     tcase_add_test(tc, oscill_against_the_bench_definitions);
     tcase_add_test(tc, damped_free_vibration_decays_at_half_the_damping_rate);
+    tcase_add_test(tc, frequency_error_bounds_a_refined_run);
     tcase_add_test(tc, quasi_static_runs_have_no_metrics);
     tcase_add_test(tc, history_read_back_gives_the_same_metrics);
     suite_add_tcase(su, tc);
