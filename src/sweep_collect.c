@@ -15,9 +15,12 @@
 
 /* summary.tsv lines copied into the table, in this order (nan where absent) */
 static const char *const RUN_COLS[] = {"t_reached", "steps"};
+/* (the columns after osc_W_diss_cycle_J came with issue 22: old readers find the
+ * earlier ones where they were) */
 static const char *const OSC_COLS[] = {"osc_state", "osc_freq_Hz", "osc_amp_m", "osc_mean_m",
                                        "osc_growth_per_s", "osc_cycles", "osc_W_light_cycle_J",
-                                       "osc_W_diss_cycle_J"};
+                                       "osc_W_diss_cycle_J", "osc_freq_err_Hz", "osc_amp_err_m",
+                                       "osc_amp_limit_m", "osc_amp_limit_err_m", "osc_settle_s"};
 #define NRUN ((int)(sizeof RUN_COLS / sizeof *RUN_COLS))
 #define NOSC ((int)(sizeof OSC_COLS / sizeof *OSC_COLS))
 

@@ -241,7 +241,7 @@ START_TEST(serial_resume_and_failure)
     ck_assert_str_eq(v, "failed");
     tsv_cell(t, 3, 1, v, sizeof v);
     ck_assert_str_eq(v, "1");
-    tsv_cell(t, 2, 18, v, sizeof v); /* the run's own message (the last column), the folder's path dropped */
+    tsv_cell(t, 2, 23, v, sizeof v); /* the run's own message (the last column), the folder's path dropped */
     ck_assert_msg(strstr(v, "stage 'split iteration' failed") && !strstr(v, tmp), "%s", v);
     free(t);
     /* each point is a normal run, reproducible with its command */
