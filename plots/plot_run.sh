@@ -7,11 +7,24 @@
 # legends come from the run's own parameters; each figure names the run id at the
 # bottom.  A complete run is plotted from its complete files, an interrupted one from
 # its partial files; a folder whose tables and summary name different runs is refused.
+# A sweep's folder (sweep.spec and sweep.tsv, docs/sweep.md) over J and alpha gets its
+# onset map (plots/onset_map.gp) instead: DIR/onset_map.png.
 # usage: plots/plot_run.sh DIR      (from the project root)
 set -eu
 dir=${1%/}
 say() { echo "plot_run: $*" >&2; }
 [ -d "$dir" ] || { say "$dir: no such folder"; exit 2; }
+if [ -f "$dir/sweep.spec" ]; then
+  [ -f "$dir/sweep.tsv" ] || { say "$dir: a sweep without sweep.tsv yet: run 'lcebeam collect $dir' first"; exit 2; }
+  axes=$(head -n 1 "$dir/sweep.tsv" | tr '\t' '\n' | sed 's/^# //')
+  for k in J alpha; do
+    printf '%s\n' "$axes" | grep -qx "$k" || {
+      say "$dir: a sweep whose table has no column '$k': the onset map is over J and alpha (plots/onset_map.gp)"; exit 2; }
+  done
+  gnuplot -e "dir='$dir'" plots/onset_map.gp
+  echo "$dir/onset_map.png"
+  exit 0
+fi
 if [ -f "$dir/summary.tsv" ]; then sfx=.tsv
 elif [ -f "$dir/summary.partial.tsv" ]; then sfx=.partial.tsv
 else say "$dir: holds no run (no summary.tsv or summary.partial.tsv)"; exit 2; fi
