@@ -41,8 +41,32 @@
  *              W_num (the time integrator's); E_cycle = mean over the cycles of the
  *              largest E_kin sample in each (the oscillation's energy: kinetic energy
  *              through the equilibrium).  NaN where the array is NULL or K = 0.
+ *   swing      half range of y about its least-squares quadratic in t over the window
+ *              (the motion that is not the trend of the mean).
+ * Errors (about two standard deviations where statistical; each a sum of parts):
+ *   freq_err   freq (2 s_P / (P sqrt K) + |dP/dt| (t_last - (u_0 + u_K)/2) / P
+ *              + period_err): s_P the scatter of the periods about their linear trend
+ *              in time, dP/dt that trend (the drift from the middle of the crossings,
+ *              where the window's mean frequency is, to the window's end), period_err
+ *              the caller's (the discretization's period error).  NaN for K < 3.
+ *   amp_err    2 s_a + |growth| amp (t_last - c_{K-1}) + amp (2 pi freq h)^4 / 16
+ *              + amp_err (opts): s_a the scatter of the a_j about the envelope fit
+ *              below (about a line in t without one), then the envelope's change from
+ *              the last cycle's centre to the window's end, the parabola's miss of a
+ *              sampled peak (h the longest sample spacing), the caller's part.
+ *              amp +- amp_err is the amplitude at the window's end, not the cycle's.
+ * Envelope (K >= 6): a_j = A + c e^{-lam (c_j - t_last)} fitted by least squares (lam by
+ *   a grid and golden section, A and c linear), over all cycles (F) and over the later
+ *   half's (H).  Where both see an approach (lam > 0, c of one sign) and lam_F W >= 1/2
+ *   (W the window: the fit sees enough of the curvature), the limit is extrapolated in
+ *   the fit's reach, A = 2 A_H - A_F, with error |A_H - A_F| + 2 sd(A_H); the rate
+ *   2 lam_H - lam_F (lam_H if not above 0); D = A_H + c_H - A is the distance left.
+ *   The approach is "seen" when its error < |D| and A > static_tol scale.
  * State, the first that applies:
- *   static          R <= static_tol * scale (no motion worth measuring)
+ *   static          R <= static_tol * scale (no motion worth measuring), or K < min_cycles
+ *                   and swing <= rest_tol * scale (a creeping mean, nothing swinging about
+ *                   it: 2e-4 L = 1 um at L = 5 mm, twice the tip error of the default
+ *                   tol = 1e-4 L that a run is held to: a swing the run cannot vouch for)
  *   too_few_cycles  K < min_cycles: moving, but the window holds too few cycles to say
  *                   more (freq and amp are still given when K >= 1)
  *   aperiodic       period_cv > period_tol (irregular periods: noise, chaos, a beat)
@@ -59,6 +83,21 @@
  *   Without the ledger: free_vibration when the model has no physical dissipation
  *   (opts.dissipative = 0: the light's net work per cycle is then the energy change,
  *   0 for a constant envelope), else limit_cycle.
+ * Then the envelope decides what is settled (settle_tol, default 1e-3 of the amplitude):
+ *   limit_cycle, free_vibration with a seen approach and |D| > settle_tol A: not
+ *                   settled after all: approaching_cycle (D > 0) or growing (D < 0)
+ *   decaying        with a seen approach, D > 0 and A - error > static_tol scale:
+ *                   approaching_cycle (a decay toward a cycle, not to rest); otherwise
+ *                   it heads to rest: amp_limit 0, settle_s when the amplitude falls to
+ *                   static_tol scale at the measured growth rate
+ *   growing         with a seen approach and D < 0: heading to the cycle A; else the
+ *                   limit is unknown (NaN: exponential growth, or too little curvature)
+ *   approaching_cycle  (new with issue 22) the amplitude falls toward a cycle of amp_limit
+ *   For a heading to a cycle: amp_limit = A +- its error and settle_s = t_last +
+ *   ln(|D| / (settle_tol A)) / rate, the run time at which the envelope will be within
+ *   settle_tol of A.  Settled states (lce_osc_settled: static, free_vibration,
+ *   limit_cycle): amp_limit = amp (static: 0), its error amp_err plus what is left of
+ *   an approach (|amp - A| + error of A; without a fit, |growth| amp W), settle_s NaN.
  * Return: LCE_OK; LCE_EARG for n < 2, t not strictly increasing, a non-finite t or y,
  * or bad options (out is then filled with NaN and state static).
  */
