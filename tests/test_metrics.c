@@ -436,6 +436,63 @@ START_TEST(creeping_rest_is_static)
 }
 END_TEST
 
+/* More cycles than the fit's slots (512): 40 s, 748 cycles, merged in pairs once; the
+ * approach A(t) = Ainf + c e^{-t/tau}, tau = 15 s, from above, found as with one slot a
+ * cycle (limit within its error, settle time within 2 %). */
+START_TEST(many_cycles_merged)
+{
+    lce_osc_opts o;
+    lce_osc_defaults(&o, L);
+    o.dissipative = 1;
+    const double Ainf = 1e-3, c = 0.5e-3, tau = 15.0;
+    int n = sample_approach(0.0, 1e-3, 40001, Ainf, c, tau);
+    lce_osc r;
+    ck_assert_int_eq(lce_osc_analyze(&o, n, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    double ts = tau * log(c / (o.settle_tol * Ainf));
+    fprintf(stderr, "748 cycles: %s K %d, limit %.7e +- %.2e, rate %.5f/s (exact %.5f), settle %.3f s (exact %.3f)\n",
+            lce_osc_state_name(r.state), r.cycles, r.amp_limit_m, r.amp_limit_err_m, r.env_rate_per_s, 1 / tau,
+            r.settle_s, ts);
+    ck_assert_int_gt(r.cycles, 512);
+    ck_assert_int_eq(r.state, LCE_OSC_APPROACHING_CYCLE);
+    ck_assert_double_le(fabs(r.amp_limit_m - Ainf), r.amp_limit_err_m);
+    ck_assert_double_lt(r.amp_limit_err_m, 1e-3 * Ainf);
+    ck_assert_double_eq_tol(r.env_rate_per_s * tau, 1.0, 2e-2);
+    ck_assert_double_eq_tol(r.settle_s / ts, 1.0, 2e-2);
+}
+END_TEST
+
+/* Growth of the Landau form dA/dt = s A (1 - A^2 / Ainf^2) (a supercritical Hopf
+ * bifurcation's amplitude: not one exponential), s = 0.25/s, seen over 2-s windows from
+ * A = 0.3 Ainf (near the inflection: too little curvature for a limit) to 0.95 Ainf
+ * (the exponential tail): wherever a limit is given it is within its error of Ainf. */
+START_TEST(landau_growth_limit_within_its_error)
+{
+    lce_osc_opts o;
+    lce_osc_defaults(&o, L);
+    o.dissipative = 1;
+    const double Ainf = 1e-3, sg = 0.25;
+    int given = 0, nan = 0;
+    for (int k = 0; k < 12; k++) {
+        double t0 = 2.0 * k;   /* A(0) = 0.3 Ainf */
+        const double q = Ainf * Ainf / (0.3e-3 * 0.3e-3) - 1.0;
+        for (int i = 0; i < 2001; i++) {
+            T[i] = t0 + 1e-3 * i;
+            double a = Ainf / sqrt(1.0 + q * exp(-2.0 * sg * T[i]));
+            Y[i] = M + a * sin(2 * M_PI * F * T[i] - M_PI / 2);
+        }
+        lce_osc r;
+        ck_assert_int_eq(lce_osc_analyze(&o, 2001, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+        fprintf(stderr, "Landau [%4.1f, %4.1f] s: %s, amp %.4e, limit %.6e +- %.1e\n", t0, t0 + 2, lce_osc_state_name(r.state),
+                r.amp_m, r.amp_limit_m, r.amp_limit_err_m);
+        if (isnan(r.amp_limit_m)) { nan++; continue; }
+        given++;
+        ck_assert_double_le(fabs(r.amp_limit_m - Ainf), r.amp_limit_err_m);
+    }
+    ck_assert_int_gt(nan, 0);     /* the early windows: no limit */
+    ck_assert_int_gt(given, 4);   /* the late ones: a limit */
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("metrics");
@@ -454,6 +511,8 @@ int main(void)
     tcase_add_test(tc, decay_to_rest_and_unbounded_growth);
     tcase_add_test(tc, errors_bound_the_error);
     tcase_add_test(tc, creeping_rest_is_static);
+    tcase_add_test(tc, many_cycles_merged);
+    tcase_add_test(tc, landau_growth_limit_within_its_error);
     suite_add_tcase(s, tc);
     return check_run(s);
 }

@@ -234,6 +234,9 @@ START_TEST(serial_resume_and_failure)
     ck_assert_ptr_nonnull(t);
     static const char head[] = "# id\tsplit_max\tJ\tstatus\twall_s\tcpu_s\thost\trun_id\tt_reached\tsteps\tosc_state";
     ck_assert_msg(!strncmp(t, head, sizeof head - 1), "%s", t);
+    /* issue 22's columns, before the message */
+    ck_assert_msg(strstr(t, "\tosc_W_diss_cycle_J\tosc_freq_err_Hz\tosc_amp_err_m\tosc_amp_limit_m\t"
+                            "osc_amp_limit_err_m\tosc_settle_s\tmessage\n"), "%s", t);
     /* the first axis slowest: rows 2, 3 have split_max = 1 */
     tsv_cell(t, 0, 3, v, sizeof v);
     ck_assert_str_eq(v, "complete");
