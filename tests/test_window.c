@@ -180,6 +180,16 @@ START_TEST(frequency_error_bounds_a_refined_run)
             ma.amp_err_m, mb.amp_m, ma.amp_m - mb.amp_m);
     ck_assert_double_le(fabs(ma.freq_Hz - mb.freq_Hz), ma.freq_err_Hz);
     ck_assert_double_lt(ma.freq_err_Hz, 1e-3 * ma.freq_Hz);
+    /* the steps' period error is in it: the window's own error (the same rows analyzed
+     * without it) plus f (w1 dt)^2/12 at the fixed dt = 5e-4 s (graded mesh: no
+     * elements' part) */
+    lce_osc_opts o0;
+    lce_osc_defaults(&o0, p.L);
+    lce_osc m0;
+    ck_assert_int_eq(lce_osc_analyze(&o0, (int)a->win->n, a->win->t, a->win->y, NULL, NULL, NULL, &m0), LCE_OK);
+    fprintf(stderr, "  of which the window's %.3e Hz, the steps' %.3e Hz\n", m0.freq_err_Hz, ma.freq_err_Hz - m0.freq_err_Hz);
+    ck_assert_double_eq_tol(ma.freq_err_Hz - m0.freq_err_Hz, ma.freq_Hz * lce_split_period_steps(&p, 5e-4),
+                            1e-3 * ma.freq_Hz * lce_split_period_steps(&p, 5e-4));
     ck_assert_double_lt(mb.freq_err_Hz, ma.freq_err_Hz);   /* the finer run claims less */
     char *sum = summary_of("base");
     ck_assert(strstr(sum, "\nosc_freq_err_Hz\t") && strstr(sum, "\nosc_amp_err_m\t") &&
