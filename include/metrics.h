@@ -86,7 +86,7 @@
  * Then the envelope decides what is settled (settle_tol, default 1e-3 of the amplitude):
  *   limit_cycle, free_vibration with a seen approach and |D| > settle_tol A: not
  *                   settled after all: approaching_cycle (D > 0) or growing (D < 0)
- *   decaying        with a seen approach, D > 0 and A - error > static_tol scale:
+ *   decaying        with a seen approach, D > 0 and A - error > rest_tol scale:
  *                   approaching_cycle (a decay toward a cycle, not to rest); otherwise
  *                   it heads to rest: amp_limit 0, settle_s when the amplitude falls to
  *                   static_tol scale at the measured growth rate

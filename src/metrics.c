@@ -495,7 +495,9 @@ static void heading(const lce_osc_opts *o, const heading_t *e, lce_osc *m)
         if (!(seen && e->D < 0.0)) return;   /* no saturation in sight */
         break;
     case LCE_OSC_DECAYING:
-        if (!(seen && e->D > 0.0 && e->A - e->err > thr)) { /* to rest */
+        /* to a cycle only if it is one: above rest_tol L by more than its error (a limit
+         * of 10 nm +- 5 nm from a 1-um decay, J = 1e4 at alpha = 1.2, is rest) */
+        if (!(seen && e->D > 0.0 && e->A - e->err > o->rest_tol * o->scale)) { /* to rest */
             m->amp_limit_m = 0.0;
             m->amp_limit_err_m = 0.0;
             if (m->growth_per_s < 0.0 && m->amp_m > thr) m->settle_s = m->t_last + log(m->amp_m / thr) / -m->growth_per_s;
