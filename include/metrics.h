@@ -61,7 +61,12 @@
  *   (W the window: the fit sees enough of the curvature), the limit is extrapolated in
  *   the fit's reach, A = 2 A_H - A_F, with error |A_H - A_F| + 2 sd(A_H); the rate
  *   2 lam_H - lam_F (lam_H if not above 0); D = A_H + c_H - A is the distance left.
- *   The approach is "seen" when its error < |D| and A > static_tol scale.
+ *   The approach is "seen" when its error < |D|, A > static_tol scale and |D| <= A/4
+ *   (near its limit: farther out the approach is not one exponential, and a decay that
+ *   slows toward a slower mode looks like one: oscill_sustained at J = 17783, alpha =
+ *   1.3236 fitted "a 20 um cycle" at 10 s 60 % below its amplitude and decayed to rest).
+ * Curvature: ln a_j = p + q t + r t^2 fitted; the decay slows when r > 0 beyond two
+ *   standard errors and the rate changes by more than a tenth over the window.
  * State, the first that applies:
  *   static          R <= static_tol * scale (no motion worth measuring), or K < min_cycles
  *                   and swing <= rest_tol * scale (a creeping mean, nothing swinging about
@@ -87,12 +92,15 @@
  *   limit_cycle, free_vibration with a seen approach and |D| > settle_tol A: not
  *                   settled after all: approaching_cycle (D > 0) or growing (D < 0)
  *   decaying        with a seen approach, D > 0 and A - error > rest_tol scale:
- *                   approaching_cycle (a decay toward a cycle, not to rest); otherwise
- *                   it heads to rest: amp_limit 0, settle_s when the amplitude falls to
- *                   static_tol scale at the measured growth rate
+ *                   approaching_cycle (a decay toward a cycle, not to rest); else, when
+ *                   the decay slows: shrinking (toward a cycle or a slower decay to rest:
+ *                   not yet known; limit NaN); otherwise it heads to rest: amp_limit 0,
+ *                   settle_s when the amplitude falls to static_tol scale at the
+ *                   measured growth rate
  *   growing         with a seen approach and D < 0: heading to the cycle A; else the
  *                   limit is unknown (NaN: exponential growth, or too little curvature)
  *   approaching_cycle  (new with issue 22) the amplitude falls toward a cycle of amp_limit
+ *   shrinking       (new with issue 22) the amplitude falls ever slower, destination unknown
  *   For a heading to a cycle: amp_limit = A +- its error and settle_s = t_last +
  *   ln(|D| / (settle_tol A)) / rate, the run time at which the envelope will be within
  *   settle_tol of A.  Settled states (lce_osc_settled: static, free_vibration,
@@ -112,7 +120,8 @@ typedef enum {
     LCE_OSC_DECAYING,
     LCE_OSC_FREE_VIBRATION,
     LCE_OSC_LIMIT_CYCLE,
-    LCE_OSC_APPROACHING_CYCLE
+    LCE_OSC_APPROACHING_CYCLE,
+    LCE_OSC_SHRINKING
 } lce_osc_state;
 
 typedef struct {

@@ -50,6 +50,7 @@ const char *lce_osc_state_name(lce_osc_state s)
     case LCE_OSC_FREE_VIBRATION: return "free_vibration";
     case LCE_OSC_LIMIT_CYCLE: return "limit_cycle";
     case LCE_OSC_APPROACHING_CYCLE: return "approaching_cycle";
+    case LCE_OSC_SHRINKING: return "shrinking";
     }
     return "?";
 }
@@ -407,6 +408,32 @@ int lce_osc_analyze(const lce_osc_opts *o, int n, const double *t, const double 
     return lce_osc_analyze_num(o, n, t, y, W_light, W_diss, NULL, E_kin, out);
 }
 
+/* Does the decay slow down?  ln a = p + q (t - tr) + r (t - tr)^2 over the slots (their
+ * mean amplitude, weighted by their cycles): r > 0 by more than two standard errors and
+ * the rate q + 2 r s changing by more than a tenth of |q| over the window W. */
+static int decay_slows(const slots_t *z, int K, double tr, double W)
+{
+    if (K < 6 || z->n < 6) return 0;
+    double N[3][3] = {{0}}, Ni[3][3], b[3] = {0};
+    for (int i = 0; i < z->n; i++) {
+        double w = z->cnt[i], s = z->st[i] / w - tr, v[3] = {1.0, s, s * s}, ly = log(z->sa[i] / w);
+        for (int p = 0; p < 3; p++) {
+            b[p] += w * v[p] * ly;
+            for (int q = 0; q < 3; q++) N[p][q] += w * v[p] * v[q];
+        }
+    }
+    if (inv3(N, Ni) == 0.0) return 0;
+    double c[3];
+    for (int p = 0; p < 3; p++) c[p] = Ni[p][0] * b[0] + Ni[p][1] * b[1] + Ni[p][2] * b[2];
+    double S = 0.0;
+    for (int i = 0; i < z->n; i++) {
+        double w = z->cnt[i], s = z->st[i] / w - tr, d = log(z->sa[i] / w) - (c[0] + s * (c[1] + s * c[2]));
+        S += w * d * d;
+    }
+    double sr = sqrt(fmax(0.0, S / (K - 3) * Ni[2][2]));
+    return c[2] > 2.0 * sr && 2.0 * c[2] * W > 0.1 * fabs(c[1]);
+}
+
 /* Where the envelope is heading: the fit over the window's cycles (F) and over those of
  * its later half (H).  The approach need not be one exponential (a nonlinear one speeds
  * up or slows down as it closes in), so a fit's limit has a bias that grows with how far
@@ -464,11 +491,12 @@ static void errors(const lce_osc_opts *o, const series *s, const scan_t *r, cons
     m->amp_err_m = 2.0 * sqrt(fmax(0.0, isfinite(Sa) ? Sa : 0.0)) + drift + m->amp_m * wh * wh * wh * wh / 16.0 + o->amp_err;
 }
 
-static void heading(const lce_osc_opts *o, const heading_t *e, lce_osc *m)
+#define NEAR 0.25
+static void heading(const lce_osc_opts *o, const heading_t *e, int slows, lce_osc *m)
 {
     const double thr = o->static_tol * o->scale;
-    /* an approach to a limit known better than the distance left to it */
-    const int seen = e->ok && e->err < fabs(e->D) && e->A > thr;
+    /* an approach to a limit known better than the distance left to it, and near it */
+    const int seen = e->ok && e->err < fabs(e->D) && e->A > thr && fabs(e->D) <= NEAR * fabs(e->A);
     const double left = fabs(e->D);
     m->env_rate_per_s = e->ok ? e->lam : NAN;
     switch (m->state) {
@@ -497,7 +525,12 @@ static void heading(const lce_osc_opts *o, const heading_t *e, lce_osc *m)
     case LCE_OSC_DECAYING:
         /* to a cycle only if it is one: above rest_tol L by more than its error (a limit
          * of 10 nm +- 5 nm from a 1-um decay, J = 1e4 at alpha = 1.2, is rest) */
-        if (!(seen && e->D > 0.0 && e->A - e->err > o->rest_tol * o->scale)) { /* to rest */
+        if (!(seen && e->D > 0.0 && e->A - e->err > o->rest_tol * o->scale)) {
+            if (slows) { /* toward a cycle or a slower decay: not known yet */
+                m->state = LCE_OSC_SHRINKING;
+                return;
+            }
+            /* to rest */
             m->amp_limit_m = 0.0;
             m->amp_limit_err_m = 0.0;
             if (m->growth_per_s < 0.0 && m->amp_m > thr) m->settle_s = m->t_last + log(m->amp_m / thr) / -m->growth_per_s;
@@ -506,6 +539,7 @@ static void heading(const lce_osc_opts *o, const heading_t *e, lce_osc *m)
         m->state = LCE_OSC_APPROACHING_CYCLE;
         break;
     case LCE_OSC_APPROACHING_CYCLE:
+    case LCE_OSC_SHRINKING:
         break;
     }
     m->amp_limit_m = e->A;
@@ -569,7 +603,7 @@ int lce_osc_analyze_num(const lce_osc_opts *o, int n, const double *t, const dou
     }
     heading_t e = combine(&f, &h, out->t_last - out->t_first);
     errors(o, &s, &r, &f, out);
-    heading(o, &e, out);
+    heading(o, &e, out->state == LCE_OSC_DECAYING && decay_slows(&r.z, r.K, out->t_last, out->t_last - out->t_first), out);
     return LCE_OK;
 }
 

@@ -493,6 +493,39 @@ START_TEST(landau_growth_limit_within_its_error)
 }
 END_TEST
 
+/* A decay that slows toward a slower mode, A = 0.6 e^{-t/0.8 s} + 0.4 e^{-t/10 s} (mm),
+ * over 2 s: heading to rest in the end, but a window sees a fall that flattens, as an
+ * approach to a cycle would: shrinking (destination not known), neither a cycle (the
+ * fitted limit is far below the amplitude) nor rest.  The onset map's upper-edge points
+ * did this at 10 s (J = 17783, alpha = 1.3236: at rest by 80 s). */
+START_TEST(slowing_decay_is_shrinking)
+{
+    lce_osc_opts o;
+    lce_osc_defaults(&o, L);
+    o.dissipative = 1;
+    for (int i = 0; i < 2001; i++) {
+        T[i] = 1e-3 * i;
+        double a = 0.6e-3 * exp(-T[i] / 0.8) + 0.4e-3 * exp(-T[i] / 10.0);
+        Y[i] = M + a * sin(2 * M_PI * F * T[i] - M_PI / 2);
+    }
+    lce_osc r;
+    ck_assert_int_eq(lce_osc_analyze(&o, 2001, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    fprintf(stderr, "slowing decay: %s, amp %.4e, limit %g, settle %g\n", lce_osc_state_name(r.state), r.amp_m,
+            r.amp_limit_m, r.settle_s);
+    ck_assert_int_eq(r.state, LCE_OSC_SHRINKING);
+    ck_assert(!lce_osc_settled(r.state));
+    ck_assert(isnan(r.amp_limit_m) && isnan(r.settle_s));
+    /* the same two modes decaying at one rate: straight in ln A, decaying to rest */
+    for (int i = 0; i < 2001; i++) {
+        double a = 1e-3 * exp(-T[i] / 0.8);
+        Y[i] = M + a * sin(2 * M_PI * F * T[i] - M_PI / 2);
+    }
+    ck_assert_int_eq(lce_osc_analyze(&o, 2001, T, Y, NULL, NULL, NULL, &r), LCE_OK);
+    ck_assert_int_eq(r.state, LCE_OSC_DECAYING);
+    ck_assert(r.amp_limit_m == 0.0);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("metrics");
@@ -513,6 +546,7 @@ int main(void)
     tcase_add_test(tc, creeping_rest_is_static);
     tcase_add_test(tc, many_cycles_merged);
     tcase_add_test(tc, landau_growth_limit_within_its_error);
+    tcase_add_test(tc, slowing_decay_is_shrinking);
     suite_add_tcase(s, tc);
     return check_run(s);
 }
