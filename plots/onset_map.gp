@@ -13,8 +13,10 @@
 #                                                         known, else osc_amp_m; filled triangle
 #   not settled, toward   decaying                        shade 0, open triangle
 #     rest
-#   undecided             too_few_cycles, aperiodic,      shade 0, open diamond
-#                         a point not complete
+#   undecided             shrinking (a decay that slows:  shade 0, open diamond
+#                         to a cycle or to rest, not yet
+#                         known), too_few_cycles,
+#                         aperiodic, a point not complete
 # so no cell is shaded as oscillating and marked at rest.  Oscillating (for the
 # boundary) = on or heading to a cycle.  The boundary: for each alpha, every step
 # between not oscillating and oscillating as J grows (onset upward, and where the
@@ -71,6 +73,6 @@ plot pts using 1:2:3 with image notitle, \
      NaN with points pt 6 ps 1.3 lc rgb '#d62728' title 'at rest (settled)', \
      NaN with points pt 9 ps 1.3 lc rgb '#d62728' title 'not settled: toward a cycle (shade: its amplitude)', \
      NaN with points pt 8 ps 1.3 lc rgb '#d62728' title 'not settled: toward rest', \
-     NaN with points pt 12 ps 1.3 lc rgb '#d62728' title 'undecided (too few cycles, aperiodic, not run)', \
+     NaN with points pt 12 ps 1.3 lc rgb '#d62728' title 'undecided (shrinking, too few cycles, aperiodic, not run)', \
      bnd index 0 using 1:2 with linespoints lw 2.5 pt 2 ps 1.5 lc rgb '#000000' title 'onset: starts to oscillate', \
      bnd index 1 using 1:2 with linespoints lw 2.5 dt 2 pt 2 ps 1.5 lc rgb '#000000' title 'stops again'
