@@ -41,8 +41,37 @@
  *              W_num (the time integrator's); E_cycle = mean over the cycles of the
  *              largest E_kin sample in each (the oscillation's energy: kinetic energy
  *              through the equilibrium).  NaN where the array is NULL or K = 0.
+ *   swing      half range of y about its least-squares quadratic in t over the window
+ *              (the motion that is not the trend of the mean).
+ * Errors (about two standard deviations where statistical; each a sum of parts):
+ *   freq_err   freq (2 s_P / (P sqrt K) + |dP/dt| (t_last - (u_0 + u_K)/2) / P
+ *              + period_err): s_P the scatter of the periods about their linear trend
+ *              in time, dP/dt that trend (the drift from the middle of the crossings,
+ *              where the window's mean frequency is, to the window's end), period_err
+ *              the caller's (the discretization's period error).  NaN for K < 3.
+ *   amp_err    2 s_a + |growth| amp (t_last - c_{K-1}) + amp (2 pi freq h)^4 / 16
+ *              + amp_err (opts): s_a the scatter of the a_j about the envelope fit
+ *              below (about a line in t without one), then the envelope's change from
+ *              the last cycle's centre to the window's end, the parabola's miss of a
+ *              sampled peak (h the longest sample spacing), the caller's part.
+ *              amp +- amp_err is the amplitude at the window's end, not the cycle's.
+ * Envelope (K >= 6): a_j = A + c e^{-lam (c_j - t_last)} fitted by least squares (lam by
+ *   a grid and golden section, A and c linear), over all cycles (F) and over the later
+ *   half's (H).  Where both see an approach (lam > 0, c of one sign) and lam_F W >= 1/2
+ *   (W the window: the fit sees enough of the curvature), the limit is extrapolated in
+ *   the fit's reach, A = 2 A_H - A_F, with error |A_H - A_F| + 2 sd(A_H); the rate
+ *   2 lam_H - lam_F (lam_H if not above 0); D = A_H + c_H - A is the distance left.
+ *   The approach is "seen" when its error < |D|, A > static_tol scale and |D| <= A/4
+ *   (near its limit: farther out the approach is not one exponential, and a decay that
+ *   slows toward a slower mode looks like one: oscill_sustained at J = 17783, alpha =
+ *   1.3236 fitted "a 20 um cycle" at 10 s 60 % below its amplitude and decayed to rest).
+ * Curvature: ln a_j = p + q t + r t^2 fitted; the decay slows when r > 0 beyond two
+ *   standard errors and the rate changes by more than a tenth over the window.
  * State, the first that applies:
- *   static          R <= static_tol * scale (no motion worth measuring)
+ *   static          R <= static_tol * scale (no motion worth measuring), or K < min_cycles
+ *                   and swing <= rest_tol * scale (a creeping mean, nothing swinging about
+ *                   it: 2e-4 L = 1 um at L = 5 mm, twice the tip error of the default
+ *                   tol = 1e-4 L that a run is held to: a swing the run cannot vouch for)
  *   too_few_cycles  K < min_cycles: moving, but the window holds too few cycles to say
  *                   more (freq and amp are still given when K >= 1)
  *   aperiodic       period_cv > period_tol (irregular periods: noise, chaos, a beat)
@@ -59,6 +88,24 @@
  *   Without the ledger: free_vibration when the model has no physical dissipation
  *   (opts.dissipative = 0: the light's net work per cycle is then the energy change,
  *   0 for a constant envelope), else limit_cycle.
+ * Then the envelope decides what is settled (settle_tol, default 1e-3 of the amplitude):
+ *   limit_cycle, free_vibration with a seen approach and |D| > settle_tol A: not
+ *                   settled after all: approaching_cycle (D > 0) or growing (D < 0)
+ *   decaying        with a seen approach, D > 0 and A - error > rest_tol scale:
+ *                   approaching_cycle (a decay toward a cycle, not to rest); else, when
+ *                   the decay slows: shrinking (toward a cycle or a slower decay to rest:
+ *                   not yet known; limit NaN); otherwise it heads to rest: amp_limit 0,
+ *                   settle_s when the amplitude falls to static_tol scale at the
+ *                   measured growth rate
+ *   growing         with a seen approach and D < 0: heading to the cycle A; else the
+ *                   limit is unknown (NaN: exponential growth, or too little curvature)
+ *   approaching_cycle  (new with issue 22) the amplitude falls toward a cycle of amp_limit
+ *   shrinking       (new with issue 22) the amplitude falls ever slower, destination unknown
+ *   For a heading to a cycle: amp_limit = A +- its error and settle_s = t_last +
+ *   ln(|D| / (settle_tol A)) / rate, the run time at which the envelope will be within
+ *   settle_tol of A.  Settled states (lce_osc_settled: static, free_vibration,
+ *   limit_cycle): amp_limit = amp (static: 0), its error amp_err plus what is left of
+ *   an approach (|amp - A| + error of A; without a fit, |growth| amp W), settle_s NaN.
  * Return: LCE_OK; LCE_EARG for n < 2, t not strictly increasing, a non-finite t or y,
  * or bad options (out is then filled with NaN and state static).
  */
@@ -72,7 +119,9 @@ typedef enum {
     LCE_OSC_GROWING,
     LCE_OSC_DECAYING,
     LCE_OSC_FREE_VIBRATION,
-    LCE_OSC_LIMIT_CYCLE
+    LCE_OSC_LIMIT_CYCLE,
+    LCE_OSC_APPROACHING_CYCLE,
+    LCE_OSC_SHRINKING
 } lce_osc_state;
 
 typedef struct {
@@ -87,6 +136,14 @@ typedef struct {
                            * for a free vibration with its higher modes beating in) */
     double free_tol;      /* |W_light per cycle| / E_cycle at or below: free (default 1e-3) */
     int dissipative;      /* the model has physical dissipation (damping, viscosity) */
+    double settle_tol;    /* an envelope within this fraction of its limit is settled
+                           * (default 1e-3: the amplitude to three digits) */
+    double rest_tol;      /* too few cycles and a swing about the trend of at most
+                           * rest_tol * scale: static (default 2e-4: 1 um at L = 5 mm) */
+    double period_err;    /* relative period error of the model's discretization (the
+                           * caller's: split_tol.c), added to freq_err (default 0) */
+    double amp_err;       /* absolute tip error of the model's discretization [m] (the
+                           * caller's), added to amp_err (default 0) */
 } lce_osc_opts;
 
 typedef struct {
@@ -104,6 +161,14 @@ typedef struct {
     double W_num_cycle;      /* the time integrator's dissipation per cycle [J] */
     double E_cycle;          /* mean of the largest E_kin per cycle [J] */
     double t_first, t_last;  /* the window analyzed [s] */
+    double freq_err_Hz;      /* error estimate of freq_Hz (see above); NaN when K < 2 */
+    double amp_err_m;        /* error estimate of amp_m; NaN when K < 2 */
+    double amp_limit_m;      /* the amplitude the envelope is heading to (NaN: unknown) */
+    double amp_limit_err_m;  /* its error estimate */
+    double settle_s;         /* estimated run time at which it is settled (NaN: settled,
+                              * or not estimable) */
+    double env_rate_per_s;   /* lambda of the envelope fit (NaN: no fit) */
+    double swing_m;          /* half range of y about its quadratic trend over the window */
 } lce_osc;
 
 /* Defaults above for a beam of length `scale` [m]; dissipative = 0. */
@@ -121,8 +186,10 @@ int lce_osc_analyze_num(const lce_osc_opts *o, int n, const double *t, const dou
                         const double *W_light, const double *W_diss, const double *W_num,
                         const double *E_kin, lce_osc *out);
 
-/* "static", "too_few_cycles", ... (the osc_state values of summary.tsv). */
+/* "static", "too_few_cycles", ... (the osc_state values of summary.tsv).  Settled:
+ * static, free_vibration, limit_cycle; the others are not (lce_osc_settled). */
 const char *lce_osc_state_name(lce_osc_state s);
+int lce_osc_settled(lce_osc_state s);
 
 /* ---- the final window of a run, recorded while it runs ------------------------------
  * Rows (t, y, E_kin and, with the ledger, W_light, W_diss, W_num) with t >= t_from, in
