@@ -1,12 +1,14 @@
 /* lcebeam.h -- the public C API of lcebeam: photo-actuated liquid-crystal-elastomer
- * beams under light (a scene, a run of it, the linear stability of its lit equilibrium).
+ * beams under light (a scene, a run of it, the linear stability of its lit equilibrium,
+ * a fit of its keys to measured data).
  * This header is all a user includes; link with `pkg-config --cflags --libs lcebeam`
  * (docs/api.md has a tour and the example examples/tip.c).
  *
  * Conventions (the SUNDIALS/CVODE kind):
- *   - Opaque handles: lcebeam_scene, lcebeam_run, lcebeam_stability, lcebeam_find.  Each
- *     is made by a *_new/_load/_copy function that returns a status and the handle through
- *     its `out` argument, and released by its *_free (NULL does nothing).
+ *   - Opaque handles: lcebeam_scene, lcebeam_run, lcebeam_stability, lcebeam_find,
+ *     lcebeam_fit.  Each is made by a *_new/_load/_copy function that returns a status
+ *     and the handle through its `out` argument, and released by its *_free (NULL does
+ *     nothing).
  *   - Every function that can fail returns a status: LCEBEAM_OK (0) or a negative
  *     LCEBEAM_E* code.  The message of the last failure on a handle is
  *     lcebeam_*_errmsg(h): one line, the text the command line prints after "lcebeam: "
@@ -315,6 +317,61 @@ LCEBEAM_API int lcebeam_find_path(const lcebeam_find *f, int i, lcebeam_path_poi
 /* Points skipped and why (the first reason; "" none). */
 LCEBEAM_API int lcebeam_find_nskipped(const lcebeam_find *f);
 LCEBEAM_API const char *lcebeam_find_note(const lcebeam_find *f);
+
+/* ---- fit: scene keys calibrated against a measured history (docs/fit.md) ---------------
+ * What `lcebeam fit SCENE --data FILE --fit KEY[,KEY...] [--jobs N] [--max-runs N]`
+ * computes, in memory (no folder is written): weighted least squares by bounded
+ * Levenberg-Marquardt, the keys' standard errors, 95 % intervals and correlations, the
+ * model at the data's times.  The same scene, data and keys give the numbers of fit.tsv,
+ * fit_corr.tsv and fit_history.tsv bit for bit. */
+typedef struct lcebeam_fit lcebeam_fit;
+typedef struct {
+    const char *name, *unit;   /* the key ("zeta") and its SI unit (static strings) */
+    int log_scale;             /* 1: fitted in ln v (fit.tsv's scale "log"), 0: linear */
+    double start, value;       /* the scene's value, the fitted one */
+    double se;                 /* standard error [the key's unit]; INFINITY: not determined */
+    double lo95, hi95;         /* the 95 % interval */
+    int at_bound;              /* 1: the value sits on the key's range */
+} lcebeam_fit_key;
+/* Fit the keys `keys` ("KEY[,KEY...]") of sc (copied) to data: the path of a table
+ * (is_path = 1) or its text (is_path = 0; messages name it "data"), "# t COL ..." with
+ * any of history.tsv's columns, optional sigma_COL columns (docs/fit.md).  jobs: threads
+ * for the runs of a Jacobian (< 1: 1); max_runs: the run budget (< 1: the default, 120).
+ * Checks as the command line, with its messages: the scene (LCEBEAM_EPARSE), the keys
+ * ("--fit: key 'x': reason"), the data ("FILE:LINE: column 'x': reason"; LCEBEAM_EIO
+ * when the file cannot be read), enough values ("FILE: N values cannot determine K
+ * keys"); a failed run at the start: its solver code, "SCENEFILE: message".
+ * LCEBEAM_ENOMEM.  LCEBEAM_OK also when the fit did not converge: see its status. */
+LCEBEAM_API int lcebeam_fit_new(const lcebeam_scene *sc, const char *data, int is_path, const char *keys, int jobs,
+                                int max_runs, lcebeam_fit **out, char *err, size_t errlen);
+LCEBEAM_API void lcebeam_fit_free(lcebeam_fit *f);
+/* The keys in the order given; key k (0 <= k < nkeys) into *kr: LCEBEAM_OK or _EARG. */
+LCEBEAM_API int lcebeam_fit_nkeys(const lcebeam_fit *f);
+LCEBEAM_API int lcebeam_fit_param(const lcebeam_fit *f, int k, lcebeam_fit_key *kr);
+/* The correlation matrix of the fitted (scaled) parameters, nkey x nkey row-major
+ * (borrowed; NaN where a key is not determined); *nkey gets its order. */
+LCEBEAM_API const double *lcebeam_fit_corr(const lcebeam_fit *f, int *nkey);
+/* chi2 at the answer (with the noise estimated from the residuals: chi2 = dof), the
+ * degrees of freedom (values - keys), the values used, the runs made, the iterations. */
+LCEBEAM_API double lcebeam_fit_chi2(const lcebeam_fit *f);
+LCEBEAM_API int lcebeam_fit_dof(const lcebeam_fit *f);
+LCEBEAM_API int lcebeam_fit_nobs(const lcebeam_fit *f);
+LCEBEAM_API int lcebeam_fit_runs(const lcebeam_fit *f);
+LCEBEAM_API int lcebeam_fit_iters(const lcebeam_fit *f);
+/* How it ended: "converged", "degenerate", "at_bound", "budget" or "stalled" (static). */
+LCEBEAM_API const char *lcebeam_fit_status(const lcebeam_fit *f);
+/* The warnings (identifiability, noise, bounds, the discretization): how many, message i
+ * (borrowed). */
+LCEBEAM_API int lcebeam_fit_nwarnings(const lcebeam_fit *f);
+LCEBEAM_API const char *lcebeam_fit_warning(const lcebeam_fit *f, int i);
+/* The rows of fit_history.tsv, one per data row: columns t, then for each data column
+ * COL: COL (the data), COL_model, COL_resid (data - model), COL_sigma (given, or the
+ * estimate).  Column j's name (NULL outside); column `name` (borrowed, nrows values;
+ * NULL for a name not there). */
+LCEBEAM_API int lcebeam_fit_ncols(const lcebeam_fit *f);
+LCEBEAM_API long lcebeam_fit_nrows(const lcebeam_fit *f);
+LCEBEAM_API const char *lcebeam_fit_column_name(const lcebeam_fit *f, int j);
+LCEBEAM_API const double *lcebeam_fit_column(const lcebeam_fit *f, const char *name, long *nrows);
 
 #ifdef __cplusplus
 }

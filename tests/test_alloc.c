@@ -309,6 +309,13 @@ static int mk_find(const void *a, void **o)
     return lcebeam_find_new(a, "J", 100, 1e4, 0, 3, (lcebeam_find **)o, NULL, 0);
 }
 
+/* a fit of zeta on 4 values, two runs' budget: every allocation of the data, the handle,
+ * the fit's work and each of its runs */
+static int mk_fit(const void *a, void **o)
+{
+    return lcebeam_fit_new(a, "# t tip_y\n0 0\n1 1e-4\n2 2e-4\n3 3e-4\n", 0, "zeta", 1, 2, (lcebeam_fit **)o, NULL, 0);
+}
+
 static void api_loop(const char *what, api_make make, const void *arg, void (*destroy)(void *), long max_k)
 {
     const long live0 = lce_alloc_live();
@@ -344,6 +351,7 @@ static void free_scene(void *h) { lcebeam_scene_free(h); }
 static void free_run(void *h) { lcebeam_run_free(h); }
 static void free_stab(void *h) { lcebeam_stability_free(h); }
 static void free_find(void *h) { lcebeam_find_free(h); }
+static void free_fit(void *h) { lcebeam_fit_free(h); }
 
 START_TEST(api_constructors)
 {
@@ -360,6 +368,8 @@ START_TEST(api_constructors)
     api_loop("lcebeam_stability_new", mk_stab, sus, free_stab, 0);
     /* --find repeats the analysis at each point (stability_alloc loops over that one) */
     api_loop("lcebeam_find_new", mk_find, sus, free_find, 40);
+    ck_assert_int_eq(lcebeam_scene_set(bend, "t_end", "3"), LCEBEAM_OK);
+    api_loop("lcebeam_fit_new", mk_fit, bend, free_fit, 0);
     lcebeam_scene_free(bend);
     lcebeam_scene_free(osc);
     lcebeam_scene_free(sus);

@@ -1,8 +1,8 @@
 /* test_api.c -- the public C API (include/lcebeam.h) call by call, bad input included,
  * against the command line ($LCE_BIN): the same scene gives the same history bit for bit
  * as history.tsv, the same eigenvalue as stability.tsv, the same critical J as
- * summary.tsv, the same messages; and two runs in two threads at once give exactly the
- * bits each gives alone. */
+ * summary.tsv, the same fit as fit.tsv, fit_corr.tsv and fit_history.tsv, the same
+ * messages; and two runs in two threads at once give exactly the bits each gives alone. */
 #include <check.h>
 #include <limits.h>
 #include <math.h>
@@ -529,6 +529,167 @@ START_TEST(stability_as_the_cli)
 }
 END_TEST
 
+/* The synthetic data of the fit cases: a run of bend to t = 3 s, tip_y and T_max every
+ * 0.2 s, each offset by a fixed +-sigma (no random numbers: the same bits every time),
+ * sigma_ columns given.  Into buf (len bytes). */
+static void fit_data_text(char *buf, size_t len)
+{
+    lcebeam_scene *sc = builtin("bend");
+    ck_assert_int_eq(lcebeam_scene_set(sc, "t_end", "3"), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_set(sc, "dt_shape", "0"), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_set(sc, "dt_out", "0.2"), LCEBEAM_OK);
+    lcebeam_run *run = NULL;
+    char err[1024];
+    ck_assert_int_eq(lcebeam_run_new(sc, &run, err, sizeof err), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_run_solve(run), LCEBEAM_OK);
+    long n;
+    const double *t = lcebeam_run_column(run, "t", &n);
+    const double *y = lcebeam_run_column(run, "tip_y", NULL), *T = lcebeam_run_column(run, "T_max", NULL);
+    ck_assert_int_ge(n, 15);
+    size_t o = (size_t)snprintf(buf, len, "# t tip_y sigma_tip_y T_max sigma_T_max\n");
+    for (long i = 0; i < n && o < len; i++)
+        o += (size_t)snprintf(buf + o, len - o, "%.17g %.17g 2e-7 %.17g 0.02\n", t[i], y[i] + (i % 2 ? 2e-7 : -2e-7),
+                              T[i] + (i % 3 ? 0.02 : -0.02));
+    ck_assert(o < len);
+    lcebeam_run_free(run);
+    lcebeam_scene_free(sc);
+}
+
+/* The same bits: x and y equal, or both NaN. */
+static int bits_eq(double x, double y) { return (isnan(x) && isnan(y)) || !memcmp(&x, &y, sizeof x); }
+
+START_TEST(fit_as_the_cli)
+{
+    static char text[1 << 14];
+    char path[PATH_MAX + 64], dir[PATH_MAX + 64], err[1024];
+    fit_data_text(text, sizeof text);
+    snprintf(path, sizeof path, "%s/fit_data.tsv", tmp);
+    FILE *fp = fopen(path, "w");
+    ck_assert_ptr_nonnull(fp);
+    fputs(text, fp);
+    fclose(fp);
+    /* from zeta 20 % off its truth, with the data's noise given */
+    cli("fit", (const char *const[]){"fit", "data/bend.scene", "--set", "t_end=3", "--set", "dt_shape=0", "--set",
+                                     "zeta=150000", "--data", path, "--fit", "zeta,C_th", NULL});
+    lcebeam_scene *sc = builtin("bend");
+    ck_assert_int_eq(lcebeam_scene_set(sc, "t_end", "3"), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_set(sc, "dt_shape", "0"), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_set(sc, "zeta", "150000"), LCEBEAM_OK);
+    /* the data as a path and as text: the same fit */
+    lcebeam_fit *f = NULL, *g = NULL;
+    ck_assert_int_eq(lcebeam_fit_new(sc, path, 1, "zeta,C_th", 1, 0, &f, err, sizeof err), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_fit_new(sc, text, 0, "zeta,C_th", 2, 0, &g, err, sizeof err), LCEBEAM_OK);
+    snprintf(dir, sizeof dir, "%s/fit", tmp);
+    read_table(dir, "fit", &tab);
+    ck_assert_int_eq(lcebeam_fit_nkeys(f), 2);
+    ck_assert_int_eq(tab.n, 2);
+    static const char *const KCOL[] = {"start", "value", "stderr", "lo95", "hi95"};
+    lcebeam_fit_key kr, kg;
+    for (int k = 0; k < 2; k++) {
+        ck_assert_int_eq(lcebeam_fit_param(f, k, &kr), LCEBEAM_OK);
+        ck_assert_int_eq(lcebeam_fit_param(g, k, &kg), LCEBEAM_OK);
+        ck_assert_str_eq(kr.name, k ? "C_th" : "zeta");
+        const double v[] = {kr.start, kr.value, kr.se, kr.lo95, kr.hi95}, w[] = {kg.start, kg.value, kg.se, kg.lo95, kg.hi95};
+        for (int j = 0; j < 5; j++) {
+            double c = tab.v[k][table_col(&tab, KCOL[j])];
+            ck_assert_msg(bits_eq(v[j], c), "%s %s: %.17g (API) != %.17g (fit.tsv)", kr.name, KCOL[j], v[j], c);
+            ck_assert_msg(bits_eq(v[j], w[j]), "%s %s: %.17g (path) != %.17g (text, 2 jobs)", kr.name, KCOL[j], v[j], w[j]);
+        }
+        ck_assert(isfinite(kr.se) && kr.se > 0 && kr.lo95 < kr.value && kr.value < kr.hi95);
+    }
+    ck_assert_double_eq(kr.start, 3e-4);
+    ck_assert_int_eq(lcebeam_fit_param(f, 2, &kr), LCEBEAM_EARG);
+    /* the truth (zeta = 1.25e5, C_th = 3e-4) inside the intervals; the start (1.5e5) not */
+    ck_assert_int_eq(lcebeam_fit_param(f, 0, &kr), LCEBEAM_OK);
+    ck_assert_msg(kr.lo95 < 1.25e5 && 1.25e5 < kr.hi95 && kr.hi95 < 1.5e5, "zeta [%g, %g]", kr.lo95, kr.hi95);
+    ck_assert_int_eq(lcebeam_fit_param(f, 1, &kr), LCEBEAM_OK);
+    ck_assert_msg(kr.lo95 < 3e-4 && 3e-4 < kr.hi95, "C_th [%g, %g]", kr.lo95, kr.hi95);
+    read_table(dir, "fit_corr", &tab);
+    int nk;
+    const double *corr = lcebeam_fit_corr(f, &nk);
+    ck_assert_int_eq(nk, 2);
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) ck_assert(bits_eq(corr[a * 2 + b], tab.v[a][1 + b]));
+    ck_assert_double_eq(corr[0], 1.0);
+    read_table(dir, "fit_history", &tab);
+    ck_assert_int_eq(lcebeam_fit_ncols(f), tab.nc);
+    ck_assert_int_eq((int)lcebeam_fit_nrows(f), tab.n);
+    for (int j = 0; j < tab.nc; j++) {
+        ck_assert_str_eq(lcebeam_fit_column_name(f, j), tab.name[j]);
+        long n;
+        const double *c = lcebeam_fit_column(f, tab.name[j], &n);
+        ck_assert_int_eq(n, tab.n);
+        for (int i = 0; i < tab.n; i++)
+            ck_assert_msg(bits_eq(c[i], tab.v[i][j]), "fit_history %s row %d: %.17g != %.17g", tab.name[j], i, c[i], tab.v[i][j]);
+    }
+    ck_assert_ptr_null(lcebeam_fit_column(f, "tip_x_model", NULL));
+    ck_assert_ptr_null(lcebeam_fit_column_name(f, tab.nc));
+    /* summary.tsv's chi2, dof, runs, status, warnings */
+    snprintf(dir, sizeof dir, "%s/fit/summary.tsv", tmp);
+    size_t len;
+    char *sum = read_all(dir, &len);
+    ck_assert_ptr_nonnull(sum);
+    ck_assert(bits_eq(lcebeam_fit_chi2(f), strtod(strstr(sum, "\nfit_chi2\t") + 10, NULL)));
+    ck_assert_int_eq(lcebeam_fit_dof(f), atoi(strstr(sum, "\nfit_dof\t") + 9));
+    ck_assert_int_eq(lcebeam_fit_nobs(f), atoi(strstr(sum, "\nfit_nobs\t") + 10));
+    ck_assert_int_eq(lcebeam_fit_runs(f), atoi(strstr(sum, "\nfit_runs\t") + 10));
+    ck_assert_int_eq(lcebeam_fit_iters(f), atoi(strstr(sum, "\nfit_iters\t") + 11));
+    ck_assert_int_eq(lcebeam_fit_dof(f), lcebeam_fit_nobs(f) - 2);
+    ck_assert_str_eq(lcebeam_fit_status(f), "converged");
+    ck_assert_ptr_nonnull(strstr(sum, "\nfit_status\tconverged\n"));
+    for (int i = 0; i < lcebeam_fit_nwarnings(f); i++) ck_assert_ptr_nonnull(strstr(sum, lcebeam_fit_warning(f, i)));
+    if (!lcebeam_fit_nwarnings(f)) ck_assert_ptr_nonnull(strstr(sum, "\nwarnings\tnone\n"));
+    ck_assert_ptr_null(lcebeam_fit_warning(f, lcebeam_fit_nwarnings(f)));
+    free(sum);
+    lcebeam_fit_free(f);
+    lcebeam_fit_free(g);
+    /* bad input: the command line's message (stderr after "lcebeam: "), no handle */
+    static const struct { const char *data, *keys; int rc; } BAD[] = {
+        {"# t tip_q\n0 1\n1 2\n2 3\n", "zeta", LCEBEAM_EPARSE},    /* not a column */
+        {"# t tip_y\n0 0\n1 1e-4\n2 2e-4\n", "bc", LCEBEAM_EPARSE}, /* a word key */
+        {"# t tip_y\n0 0\n1 1e-4\n2 2e-4\n", "n_s", LCEBEAM_EPARSE}, /* discretization */
+        {"# t tip_y\n0 0\n", "zeta,C_th", LCEBEAM_EPARSE},          /* too few values */
+    };
+    for (size_t b = 0; b < sizeof BAD / sizeof *BAD; b++) {
+        snprintf(path, sizeof path, "%s/bad%zu.tsv", tmp, b);
+        fp = fopen(path, "w");
+        ck_assert_ptr_nonnull(fp);
+        fputs(BAD[b].data, fp);
+        fclose(fp);
+        char o[PATH_MAX + 64], e[PATH_MAX + 64];
+        snprintf(o, sizeof o, "%s/bad.out", tmp);
+        snprintf(e, sizeof e, "%s/bad.err", tmp);
+        const char *a[] = {"fit", "data/bend.scene", "--set", "t_end=3", "--set", "dt_shape=0", "--set", "zeta=150000",
+                           "--data", path, "--fit", BAD[b].keys, NULL};
+        ck_assert_int_eq(bin_wait(bin_spawn(bin, root, a, o, e)), 2);
+        char *msg = read_all(e, &len);
+        ck_assert_ptr_nonnull(msg);
+        char *nl = strchr(msg, '\n');
+        if (nl) *nl = '\0';
+        f = (lcebeam_fit *)&f;   /* made NULL by the call */
+        ck_assert_int_eq(lcebeam_fit_new(sc, path, 1, BAD[b].keys, 1, 0, &f, err, sizeof err), BAD[b].rc);
+        ck_assert_ptr_null(f);
+        ck_assert_msg(!strncmp(msg, "lcebeam: ", 9) && !strcmp(msg + 9, err), "case %zu: API '%s', CLI '%s'", b, err, msg);
+        free(msg);
+    }
+    ck_assert_int_eq(lcebeam_fit_new(sc, "/nonexistent/d.tsv", 1, "zeta", 1, 0, &f, err, sizeof err), LCEBEAM_EIO);
+    ck_assert_ptr_nonnull(strstr(err, "/nonexistent/d.tsv: cannot open"));
+    ck_assert_int_eq(lcebeam_fit_new(sc, "# t tip_q\n0 1\n", 0, "zeta", 1, 0, &f, err, sizeof err), LCEBEAM_EPARSE);
+    ck_assert_msg(!strncmp(err, "data:", 5) && strstr(err, "tip_q"), "%s", err);
+    ck_assert_int_eq(lcebeam_fit_new(NULL, text, 0, "zeta", 1, 0, &f, err, sizeof err), LCEBEAM_EARG);
+    ck_assert_int_eq(lcebeam_fit_new(sc, NULL, 0, "zeta", 1, 0, &f, err, sizeof err), LCEBEAM_EARG);
+    ck_assert_int_eq(lcebeam_fit_new(sc, text, 0, "zeta", 1, 0, NULL, err, sizeof err), LCEBEAM_EARG);
+    lcebeam_scene_free(sc);
+    ck_assert_int_eq(lcebeam_fit_nkeys(NULL), 0);
+    ck_assert(isnan(lcebeam_fit_chi2(NULL)));
+    ck_assert_ptr_null(lcebeam_fit_status(NULL));
+    ck_assert_ptr_null(lcebeam_fit_corr(NULL, &nk));
+    ck_assert_int_eq(nk, 0);
+    ck_assert_int_eq(lcebeam_fit_param(NULL, 0, &kr), LCEBEAM_EARG);
+    lcebeam_fit_free(NULL);
+}
+END_TEST
+
 int main(void)
 {
     /* "calls": the library alone (valgrind-clean: CK_RUN_CASE=calls); "cli": against the
@@ -549,5 +710,6 @@ int main(void)
     tcase_add_test(tcli, run_bend_as_the_cli);
     tcase_add_test(tcli, run_cancel_and_folder);
     tcase_add_test(tcli, stability_as_the_cli);
+    tcase_add_test(tcli, fit_as_the_cli);
     return check_run(su);
 }

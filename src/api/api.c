@@ -1,9 +1,10 @@
 /* api.c -- the public C API (include/lcebeam.h) over the modules: params (the scene),
  * split (the run; lce_split_run_ex without files, the history kept in memory), output
- * (the optional run folder), stability (the analysis and --find).  Nothing here prints
- * or exits; every handle owns all it uses (no global state), so handles in different
- * threads are independent.  Messages are the command line's (src/cli/main.c,
- * main_stability.c): the same calls with the same texts.
+ * (the optional run folder), stability (the analysis and --find), fit (lcebeam fit, in
+ * memory).  Nothing here prints or exits; every handle owns all it uses (no global
+ * state), so handles in different threads are independent.  Messages are the command
+ * line's (src/cli/main.c, main_stability.c, main_fit.c): the same calls with the same
+ * texts.
  */
 #include "lcebeam.h"
 
@@ -14,6 +15,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "fit.h"
 #include "keyref.h"
 #include "lce_alloc.h"
 #include "lce_error.h"
@@ -808,3 +810,145 @@ int lcebeam_find_path(const lcebeam_find *f, int i, lcebeam_path_point *pt)
 int lcebeam_find_nskipped(const lcebeam_find *f) { return f ? f->res.n_skipped : 0; }
 
 const char *lcebeam_find_note(const lcebeam_find *f) { return f ? f->res.note : NULL; }
+
+/* ---- fit (docs/fit.md) ---------------------------------------------------------------- */
+
+struct lcebeam_fit {
+    lce_fit_result r;         /* r.model freed at construction: its rows are in hist */
+    int ncol, nrow;           /* the history's columns: t, then COL, _model, _resid, _sigma */
+    double *hist;             /* column-major: column j at hist + j nrow */
+    char name[1 + 4 * LCE_FIT_MAXCOL][48];
+};
+
+void lcebeam_fit_free(lcebeam_fit *f)
+{
+    if (!f) return;
+    lce_free(f->hist);
+    lce_free(f);
+}
+
+/* As main_fit.c's cmd_fit: the scene's checks, the keys, the data, the fit, in that order,
+ * with the same messages; then fit_history.tsv's rows, in memory. */
+int lcebeam_fit_new(const lcebeam_scene *sc, const char *data, int is_path, const char *keys, int jobs, int max_runs,
+                    lcebeam_fit **out, char *err, size_t errlen)
+{
+    if (!out) return LCEBEAM_EARG;
+    *out = NULL;
+    if (!sc || !data || !keys) { put_err(err, errlen, "NULL scene, data or keys"); return LCEBEAM_EARG; }
+    char msg[ERRLEN] = "";
+    int rc = validate(&sc->p, msg, sizeof msg);
+    if (rc != LCE_OK) { put_err(err, errlen, msg); return rc; }
+    int key[LCE_FIT_MAXKEY], nkey = 0;
+    if (lce_fit_keys(&sc->p, keys, key, &nkey, msg, sizeof msg) != LCE_OK) {
+        put_err(err, errlen, msg);
+        return LCEBEAM_EPARSE;
+    }
+    lce_fit_data d;
+    rc = is_path ? lce_fit_data_read(&d, data, &sc->p, msg, sizeof msg)
+                 : lce_fit_data_parse(&d, "data", data, strlen(data), &sc->p, msg, sizeof msg);
+    if (rc != LCE_OK) { put_err(err, errlen, msg); return rc; }
+    if (d.nobs <= nkey) {
+        snprintf(msg, sizeof msg, "%s: %d values cannot determine %d keys", is_path ? data : "data", d.nobs, nkey);
+        put_err(err, errlen, msg);
+        lce_fit_data_free(&d);
+        return LCEBEAM_EPARSE;
+    }
+    lcebeam_fit *f = lce_calloc(1, sizeof *f);
+    if (f) {
+        f->ncol = 1 + 4 * d.ncol;
+        f->nrow = d.nrow;
+        f->hist = lce_calloc((size_t)f->ncol * (size_t)d.nrow, sizeof *f->hist);
+    }
+    if (!f || !f->hist) {
+        lcebeam_fit_free(f);
+        lce_fit_data_free(&d);
+        put_err(err, errlen, "out of memory");
+        return LCEBEAM_ENOMEM;
+    }
+    lce_fit_opts fo = {jobs, max_runs, NULL};
+    rc = lce_fit_run(&sc->p, &d, key, nkey, &fo, &f->r, msg, sizeof msg);
+    if (rc != LCE_OK) {
+        char m2[ERRLEN + 300];
+        snprintf(m2, sizeof m2, "%s: %s", sc->p.file, msg);
+        put_err(err, errlen, m2);
+        lcebeam_fit_free(f);
+        lce_fit_data_free(&d);
+        return rc;
+    }
+    /* fit_history.tsv: t, then per column data, model, residual (data - model), sigma */
+    static const char *const SUF[] = {"", "_model", "_resid", "_sigma"};
+    snprintf(f->name[0], sizeof f->name[0], "t");
+    for (int c = 0; c < d.ncol; c++)
+        for (int j = 0; j < 4; j++)
+            snprintf(f->name[1 + 4 * c + j], sizeof f->name[0], "%s%s", lce_split_history_col(d.col[c]), SUF[j]);
+    const size_t n = (size_t)d.nrow;
+    for (size_t i = 0; i < n; i++) {
+        f->hist[i] = d.t[i];
+        for (int c = 0; c < d.ncol; c++) {
+            size_t ic = i * (size_t)d.ncol + (size_t)c;
+            double y = d.y[ic], m = f->r.model[ic];
+            f->hist[(size_t)(1 + 4 * c) * n + i] = y;
+            f->hist[(size_t)(2 + 4 * c) * n + i] = m;
+            f->hist[(size_t)(3 + 4 * c) * n + i] = y - m;
+            f->hist[(size_t)(4 + 4 * c) * n + i] = d.has_sig[c] ? d.sig[ic] : f->r.sigma_col[c];
+        }
+    }
+    lce_fit_result_free(&f->r);
+    lce_fit_data_free(&d);
+    *out = f;
+    return LCEBEAM_OK;
+}
+
+int lcebeam_fit_nkeys(const lcebeam_fit *f) { return f ? f->r.nkey : 0; }
+
+int lcebeam_fit_param(const lcebeam_fit *f, int k, lcebeam_fit_key *kr)
+{
+    if (!f || !kr || k < 0 || k >= f->r.nkey) return LCEBEAM_EARG;
+    lce_key_info in;
+    lce_params_key_info(f->r.key[k], &in);
+    kr->name = in.name;
+    kr->unit = in.unit;
+    kr->log_scale = f->r.logs[k];
+    kr->start = f->r.start[k];
+    kr->value = f->r.value[k];
+    kr->se = f->r.se[k];
+    kr->lo95 = f->r.lo95[k];
+    kr->hi95 = f->r.hi95[k];
+    kr->at_bound = f->r.at_bound[k];
+    return LCEBEAM_OK;
+}
+
+const double *lcebeam_fit_corr(const lcebeam_fit *f, int *nkey)
+{
+    if (nkey) *nkey = f ? f->r.nkey : 0;
+    return f ? f->r.corr : NULL;
+}
+
+double lcebeam_fit_chi2(const lcebeam_fit *f) { return f ? f->r.chi2 : NAN; }
+int lcebeam_fit_dof(const lcebeam_fit *f) { return f ? f->r.dof : 0; }
+int lcebeam_fit_nobs(const lcebeam_fit *f) { return f ? f->r.nobs : 0; }
+int lcebeam_fit_runs(const lcebeam_fit *f) { return f ? f->r.runs : 0; }
+int lcebeam_fit_iters(const lcebeam_fit *f) { return f ? f->r.iters : 0; }
+const char *lcebeam_fit_status(const lcebeam_fit *f) { return f ? lce_fit_status_word(f->r.status) : NULL; }
+int lcebeam_fit_nwarnings(const lcebeam_fit *f) { return f ? f->r.warn.n : 0; }
+
+const char *lcebeam_fit_warning(const lcebeam_fit *f, int i)
+{
+    return f && i >= 0 && i < f->r.warn.n ? f->r.warn.msg[i] : NULL;
+}
+
+int lcebeam_fit_ncols(const lcebeam_fit *f) { return f ? f->ncol : 0; }
+long lcebeam_fit_nrows(const lcebeam_fit *f) { return f ? f->nrow : 0; }
+const char *lcebeam_fit_column_name(const lcebeam_fit *f, int j) { return f && j >= 0 && j < f->ncol ? f->name[j] : NULL; }
+
+const double *lcebeam_fit_column(const lcebeam_fit *f, const char *name, long *nrows)
+{
+    if (nrows) *nrows = 0;
+    if (!f || !name) return NULL;
+    for (int j = 0; j < f->ncol; j++)
+        if (!strcmp(f->name[j], name)) {
+            if (nrows) *nrows = f->nrow;
+            return f->hist + (size_t)j * (size_t)f->nrow;
+        }
+    return NULL;
+}
