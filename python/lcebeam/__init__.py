@@ -7,6 +7,7 @@
     result.history["tip_y"]                   # NumPy float64 columns by name
     result.summary["steps"], result.warnings
     lcebeam.load("oscill_sustained").stability(find=("J", 10, 1e5)).critical
+    lcebeam.fit(scene, "measured.tsv", fit=("zeta", "C_th")).values   # lcebeam fit
 
 Over the shared library liblcebeam (include/lcebeam.h; docs/python.md).  Every result is
 a copy in Python objects: nothing is left in the library after a call returns.  Bad
@@ -24,7 +25,7 @@ import numpy as np
 from . import _lib
 from ._lib import lib
 
-__all__ = ["load", "load_string", "Scene", "Run", "Result", "Stability", "Find", "keys", "scenes",
+__all__ = ["load", "load_string", "Scene", "Run", "Result", "Stability", "Find", "fit", "Fit", "keys", "scenes",
            "version", "live_blocks", "Error", "InputError", "SolverError"]
 
 
@@ -201,6 +202,10 @@ class Scene:
             key, lo, hi = find
             return Find(self, key, lo, hi, all, points)
         return Stability(self)
+
+    def fit(self, data, fit=("zeta", "C_th"), jobs=1, max_runs=None):
+        """`lcebeam fit`: the keys `fit` calibrated against data (lcebeam.fit): a Fit."""
+        return Fit(self, data, fit, jobs, max_runs)
 
 
 _KINDS = None
@@ -473,3 +478,94 @@ class Find:
     def __repr__(self):
         return "<lcebeam.Find %s: %d crossings %s>" % (self.key, len(self.crossings),
                                                      [c["value"] for c in self.crossings])
+
+
+def _table_text(data):
+    """The text of a data table (docs/fit.md) from a dict of columns with "t": the
+    header "# t COL ...", then one row per time, each value written to round-trip
+    (repr of the double), NaN as "nan" (a missing value)."""
+    if "t" not in data:
+        raise InputError("data: no column 't' (a dict of NumPy columns with the times as 't')", _lib.EPARSE)
+    names = ["t"] + [k for k in data if k != "t"]
+    cols = [np.asarray(data[k], dtype=np.float64).ravel() for k in names]
+    n = len(cols[0])
+    for k, c in zip(names, cols):
+        if len(c) != n:
+            raise InputError("data: column '%s' has %d values, 't' has %d" % (k, len(c), n), _lib.EPARSE)
+    lines = ["# " + " ".join(names)]
+    for i in range(n):
+        lines.append(" ".join(repr(float(c[i])) for c in cols))
+    return "\n".join(lines) + "\n"
+
+
+class Fit:
+    """`lcebeam fit SCENE --data DATA --fit KEYS` (docs/fit.md), in memory: keys (names, in
+    the order given), values, stderr (inf: not determined), interval (K x 2: the
+    95 % interval), start, units, log_scale, at_bound (NumPy), corr (K x K, NumPy), chi2,
+    dof, nobs, runs, iters, status ("converged", "degenerate", "at_bound", "budget",
+    "stalled"), warnings (list), history (fit_history.tsv's columns: t, COL, COL_model,
+    COL_resid, COL_sigma; NumPy).  The same numbers as the command line's files, bit for
+    bit."""
+
+    def __init__(self, scene, data, fit=("zeta", "C_th"), jobs=1, max_runs=None):
+        if isinstance(data, dict):
+            text, is_path = _table_text(data), 0
+        else:
+            text, is_path = os.fspath(data), 1
+        keys = fit if isinstance(fit, str) else ",".join(fit)
+        h = ctypes.c_void_p()
+        err = _lib.errbuf()
+        rc = lib.lcebeam_fit_new(scene._h, _b(text), is_path, _b(keys), int(jobs), int(max_runs or 0),
+                                 ctypes.byref(h), err, len(err))
+        if rc:
+            _raise(rc, err.value)
+        try:
+            k = _lib.FitKey()
+            rows = []
+            for i in range(lib.lcebeam_fit_nkeys(h)):
+                lib.lcebeam_fit_param(h, i, ctypes.byref(k))
+                rows.append((_s(k.name), _s(k.unit), k.log_scale, k.start, k.value, k.se, k.lo95, k.hi95, k.at_bound))
+            K = len(rows)
+            self.keys = [r[0] for r in rows]
+            self.units = [r[1] for r in rows]
+            self.log_scale = np.array([bool(r[2]) for r in rows])
+            self.start = np.array([r[3] for r in rows], dtype=np.float64)
+            self.values = np.array([r[4] for r in rows], dtype=np.float64)
+            self.stderr = np.array([r[5] for r in rows], dtype=np.float64)
+            self.interval = np.array([[r[6], r[7]] for r in rows], dtype=np.float64).reshape(K, 2)
+            self.at_bound = np.array([bool(r[8]) for r in rows])
+            n = ctypes.c_int()
+            c = lib.lcebeam_fit_corr(h, ctypes.byref(n))
+            self.corr = np.array(c[:n.value * n.value], dtype=np.float64).reshape(n.value, n.value)
+            self.chi2 = lib.lcebeam_fit_chi2(h)
+            self.dof = lib.lcebeam_fit_dof(h)
+            self.nobs = lib.lcebeam_fit_nobs(h)
+            self.runs = lib.lcebeam_fit_runs(h)
+            self.iters = lib.lcebeam_fit_iters(h)
+            self.status = _s(lib.lcebeam_fit_status(h))
+            self.warnings = [_s(lib.lcebeam_fit_warning(h, i)) for i in range(lib.lcebeam_fit_nwarnings(h))]
+            self.history = {}
+            nr = ctypes.c_long()
+            for j in range(lib.lcebeam_fit_ncols(h)):
+                name = lib.lcebeam_fit_column_name(h, j)
+                col = lib.lcebeam_fit_column(h, name, ctypes.byref(nr))
+                self.history[_s(name)] = np.array(col[:nr.value], dtype=np.float64)
+        finally:
+            lib.lcebeam_fit_free(h)
+
+    def __repr__(self):
+        return "<lcebeam.Fit %s: %s>" % (self.status, ", ".join(
+            "%s = %.6g +- %.3g" % (k, v, e) for k, v, e in zip(self.keys, self.values, self.stderr)))
+
+
+def fit(scene, data, fit=("zeta", "C_th"), jobs=1, max_runs=None):
+    """Calibrate scene keys against a measured history, as `lcebeam fit` (docs/fit.md).
+
+    scene: a Scene (or a path / shipped name for load); data: the path of a table
+    ("# t COL ...", history.tsv's columns, optional sigma_COL), or a dict of NumPy columns
+    with "t" (the table is built from it); fit: the keys (a sequence, or "KEY,KEY");
+    jobs: threads for a Jacobian's runs; max_runs: the run budget (None: 120).  A Fit.
+    Bad data or keys raise InputError with the command line's message."""
+    if not isinstance(scene, Scene):
+        scene = load(scene)
+    return Fit(scene, data, fit, jobs, max_runs)

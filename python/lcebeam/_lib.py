@@ -64,6 +64,12 @@ class PathPoint(Structure):
                 ("tip_x", c_double), ("tip_y", c_double)]
 
 
+class FitKey(Structure):
+    _fields_ = [("name", c_char_p), ("unit", c_char_p), ("log_scale", c_int), ("start", c_double),
+                ("value", c_double), ("se", c_double), ("lo95", c_double), ("hi95", c_double),
+                ("at_bound", c_int)]
+
+
 ROW_FN = CFUNCTYPE(c_int, c_void_p, POINTER(c_double), c_int)
 PROGRESS_FN = CFUNCTYPE(None, c_void_p, c_double, c_double, c_long, c_double)
 
@@ -116,6 +122,16 @@ for _n, _r, _a in [
     ("lcebeam_find_crossing", c_int, (H, c_int, POINTER(Crossing))), ("lcebeam_find_npath", c_int, (H,)),
     ("lcebeam_find_path", c_int, (H, c_int, POINTER(PathPoint))), ("lcebeam_find_nskipped", c_int, (H,)),
     ("lcebeam_find_note", c_char_p, (H,)),
+    ("lcebeam_fit_new", c_int, (H, c_char_p, c_int, c_char_p, c_int, c_int, PH, c_char_p, c_size_t)),
+    ("lcebeam_fit_free", None, (H,)), ("lcebeam_fit_nkeys", c_int, (H,)),
+    ("lcebeam_fit_param", c_int, (H, c_int, POINTER(FitKey))),
+    ("lcebeam_fit_corr", POINTER(c_double), (H, POINTER(c_int))),
+    ("lcebeam_fit_chi2", c_double, (H,)), ("lcebeam_fit_dof", c_int, (H,)), ("lcebeam_fit_nobs", c_int, (H,)),
+    ("lcebeam_fit_runs", c_int, (H,)), ("lcebeam_fit_iters", c_int, (H,)),
+    ("lcebeam_fit_status", c_char_p, (H,)), ("lcebeam_fit_nwarnings", c_int, (H,)),
+    ("lcebeam_fit_warning", c_char_p, (H, c_int)), ("lcebeam_fit_ncols", c_int, (H,)),
+    ("lcebeam_fit_nrows", c_long, (H,)), ("lcebeam_fit_column_name", c_char_p, (H, c_int)),
+    ("lcebeam_fit_column", POINTER(c_double), (H, c_char_p, POINTER(c_long))),
 ]:
     _proto(_n, _r, *_a)
 

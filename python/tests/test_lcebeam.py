@@ -280,3 +280,75 @@ print("after", r.status)
     assert float(out[1]) < 2.0          # stopped at the next step, not at t_end
     assert int(out[2]) == 0             # nothing leaked
     assert out[3:] == ["after", "complete"]
+
+
+def _fit_data():
+    """bend to t = 3 s, tip_y and T_max every 0.2 s, each offset by a fixed +-sigma (no
+    random numbers), the sigmas given: a dict of NumPy columns."""
+    h = lcebeam.load("bend").set(t_end=3, dt_shape=0, dt_out=0.2).run().history
+    i = np.arange(len(h["t"]))
+    return {"t": h["t"], "tip_y": h["tip_y"] + np.where(i % 2, 2e-7, -2e-7), "sigma_tip_y": np.full(len(i), 2e-7),
+            "T_max": h["T_max"] + np.where(i % 3, 0.02, -0.02), "sigma_T_max": np.full(len(i), 0.02)}
+
+
+FIT_SET = ["--set", "t_end=3", "--set", "dt_shape=0", "--set", "zeta=150000"]
+
+
+def test_fit_is_the_clis_fit(tmp_path):
+    data = _fit_data()
+    path = tmp_path / "data.tsv"
+    path.write_text(lcebeam._table_text(data))
+    cli("fit", "data/bend.scene", *FIT_SET, "--data", str(path), "--fit", "zeta,C_th", "--out", str(tmp_path / "f"))
+    with open(tmp_path / "f" / "fit.tsv") as f:
+        head = f.readline()[2:].rstrip("\n").split("\t")
+        rows = [line.rstrip("\n").split("\t") for line in f if not line.startswith("#")]
+    scene = lcebeam.load("bend").set(t_end=3, dt_shape=0, zeta=150000)
+    for r in (lcebeam.fit(scene, data, fit=("zeta", "C_th")), scene.fit(str(path), fit="zeta,C_th", jobs=2)):
+        assert r.keys == [row[0] for row in rows] == ["zeta", "C_th"]
+        col = {n: np.array([float(row[head.index(n)]) for row in rows]) for n in ("start", "value", "stderr", "lo95", "hi95")}
+        same_bits(r.start, col["start"])
+        same_bits(r.values, col["value"])
+        same_bits(r.stderr, col["stderr"])
+        same_bits(r.interval[:, 0], col["lo95"])
+        same_bits(r.interval[:, 1], col["hi95"])
+        with open(tmp_path / "f" / "fit_corr.tsv") as f:
+            corr = [[float(x) for x in line.split("\t")[1:]] for line in f if not line.startswith("#")]
+        same_bits(r.corr, corr)
+        names, hist = read_tsv(tmp_path / "f" / "fit_history.tsv")
+        assert list(r.history) == names == ["t", "tip_y", "tip_y_model", "tip_y_resid", "tip_y_sigma",
+                                            "T_max", "T_max_model", "T_max_resid", "T_max_sigma"]
+        for j, n in enumerate(names):
+            same_bits(r.history[n], hist[:, j])
+        with open(tmp_path / "f" / "summary.tsv") as f:
+            summ = dict(line.rstrip("\n").split("\t", 1) for line in f)
+        assert r.chi2 == float(summ["fit_chi2"]) and r.dof == int(summ["fit_dof"]) == r.nobs - 2
+        assert r.runs == int(summ["fit_runs"]) and r.status == summ["fit_status"] == "converged"
+        assert summ["warnings"] == (" | ".join(r.warnings) if r.warnings else "none")
+        # the truth (zeta 1.25e5, C_th 3e-4) inside the intervals, the start (1.5e5) not
+        assert r.interval[0, 0] < 1.25e5 < r.interval[0, 1] < 1.5e5
+        assert r.interval[1, 0] < 3e-4 < r.interval[1, 1]
+        assert r.corr.shape == (2, 2) and r.corr[0, 0] == 1.0
+
+
+def test_fit_bad_input_is_the_cli_message(tmp_path):
+    data = _fit_data()
+    scene = lcebeam.load("bend").set(t_end=3, dt_shape=0, zeta=150000)
+    path = tmp_path / "data.tsv"
+    path.write_text(lcebeam._table_text(data))
+    for keys in ("bc", "n_s", "zeta,zeta", "zetta"):
+        want = cli_message("fit", "data/bend.scene", *FIT_SET, "--data", str(path), "--fit", keys)
+        with pytest.raises(lcebeam.InputError) as e:
+            scene.fit(data, fit=keys.split(","))
+        assert str(e.value) == want
+    bad = tmp_path / "bad.tsv"
+    bad.write_text("# t tip_q\n0 1\n1 2\n2 3\n")
+    want = cli_message("fit", "data/bend.scene", *FIT_SET, "--data", str(bad), "--fit", "zeta")
+    with pytest.raises(lcebeam.InputError) as e:
+        scene.fit(str(bad), fit=["zeta"])
+    assert str(e.value) == want and "tip_q" in want
+    with pytest.raises(lcebeam.InputError, match="^data:.*tip_q"):
+        scene.fit({"t": [0.0, 1.0, 2.0], "tip_q": [1.0, 2.0, 3.0]}, fit=["zeta"])
+    with pytest.raises(lcebeam.InputError, match="no column 't'"):
+        scene.fit({"tip_y": [0.0]}, fit=["zeta"])
+    with pytest.raises(lcebeam.InputError, match="has 2 values"):
+        scene.fit({"t": [0.0, 1.0, 2.0], "tip_y": [1.0, 2.0]}, fit=["zeta"])
