@@ -6,6 +6,7 @@
 #include "fit.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -88,7 +89,7 @@ static int header(lce_fit_data *d, const char *name, const char **f, const size_
     }
     role[0] = -1;
     for (int k = 1; k < nf; k++) {
-        if (fl[k] > 6 && !strncmp(f[k], "sigma_", 6)) continue;   /* after the data columns */
+        if (fl[k] > 6 && !strncmp(f[k], "sigma_", 6)) { role[k] = INT_MIN; continue; }   /* after the data columns */
         const char *why;
         int h = measurable(f[k], fl[k], p, &why);
         lce_params_quote(q, sizeof q, f[k], fl[k]);
