@@ -106,6 +106,9 @@ LCEBEAM_API int lcebeam_nkeys(void);
 LCEBEAM_API int lcebeam_key_info(int i, lcebeam_key *info);
 /* The index of the key `name`, or -1. */
 LCEBEAM_API int lcebeam_key_find(const char *name);
+/* The key nearest to `name` (a misspelling: "Jx" gives "J"), the "did you mean" of the
+ * messages; NULL when none is near. */
+LCEBEAM_API const char *lcebeam_key_suggest(const char *name);
 /* The scenes shipped with lcebeam (data/NAME.scene), embedded in the library: how many,
  * and the name of scene i ("bend"), NULL outside. */
 LCEBEAM_API int lcebeam_nscenes(void);
@@ -136,6 +139,12 @@ LCEBEAM_API void lcebeam_scene_free(lcebeam_scene *sc);
 LCEBEAM_API int lcebeam_scene_set(lcebeam_scene *sc, const char *key, const char *value);
 /* The same with a number (written %.17g; a word key takes its index, 0 = the first). */
 LCEBEAM_API int lcebeam_scene_set_real(lcebeam_scene *sc, const char *key, double value);
+/* The same with the command line's argument as given, "key=value" (a text without '='
+ * or with a control character gets the command line's message). */
+LCEBEAM_API int lcebeam_scene_set_arg(lcebeam_scene *sc, const char *key_value);
+/* Where key was last given: > 0 the line of the scene file, -1 a set (lcebeam_scene_set*),
+ * 0 not given (the default).  LCEBEAM_EARG for an unknown key or NULL. */
+LCEBEAM_API int lcebeam_scene_key_line(const lcebeam_scene *sc, const char *key);
 /* The value of key as a scene file writes it, into buf (len bytes).  LCEBEAM_EARG for
  * an unknown key or a buffer too small. */
 LCEBEAM_API int lcebeam_scene_get(const lcebeam_scene *sc, const char *key, char *buf, size_t len);
@@ -151,6 +160,12 @@ LCEBEAM_API int lcebeam_scene_validate(lcebeam_scene *sc);
  * thread rules), and message i (borrowed, until the next set or count). */
 LCEBEAM_API int lcebeam_scene_nwarnings(lcebeam_scene *sc);
 LCEBEAM_API const char *lcebeam_scene_warning(const lcebeam_scene *sc, int i);
+/* The discretization a run takes from tol (n_s, n_z, dt and why; the keys stay as set),
+ * the text `lcebeam params` prints as its last comment, into buf (len bytes; "?" when it
+ * cannot be worked out).  The warnings of that choice (a coarse dt set by hand, ...)
+ * replace those lcebeam_scene_nwarnings collected: how many (read them with
+ * lcebeam_scene_warning), or a negative code. */
+LCEBEAM_API int lcebeam_scene_discretization(lcebeam_scene *sc, char *buf, size_t len);
 /* The whole scene as a scene file (what `lcebeam params` prints) into buf: the length
  * it needs (excluding the NUL; >= len: cut), or a negative code. */
 LCEBEAM_API int lcebeam_scene_write(const lcebeam_scene *sc, char *buf, size_t len);

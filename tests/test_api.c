@@ -226,6 +226,51 @@ static int rows_count(void *ctx, const double *v, int n)
     return 0;
 }
 
+/* What the command line takes from the API (issue 23): --set as given, where a key was
+ * set, the "did you mean", the discretization comment of `lcebeam params`; the texts are
+ * the program's (test_cli and test_params pin its output). */
+START_TEST(scene_calls_of_the_cli)
+{
+    ck_assert_str_eq(lcebeam_key_suggest("Jx"), "J");
+    ck_assert_ptr_null(lcebeam_key_suggest("zzzzzzzzzz"));
+    ck_assert_ptr_null(lcebeam_key_suggest(NULL));
+    lcebeam_scene *s = builtin("bend");
+    char a[64], d[512];
+    /* bend.scene gives L on its line 4; a scene of defaults gives no key (0) */
+    ck_assert_int_eq(lcebeam_scene_key_line(s, "L"), 4);
+    ck_assert_int_eq(lcebeam_scene_key_line(s, "nope"), LCEBEAM_EARG);
+    ck_assert_int_eq(lcebeam_scene_key_line(NULL, "L"), LCEBEAM_EARG);
+    lcebeam_scene *def = NULL;
+    ck_assert_int_eq(lcebeam_scene_new(&def, NULL, 0), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_key_line(def, "L"), 0);
+    /* set_arg: the argument as given */
+    ck_assert_int_eq(lcebeam_scene_set_arg(s, "L=6e-3"), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_key_line(s, "L"), -1);
+    ck_assert_int_eq(lcebeam_scene_get(s, "L", a, sizeof a), LCEBEAM_OK);
+    ck_assert_str_eq(a, "0.0060000000000000001");
+    ck_assert_int_eq(lcebeam_scene_set_arg(s, "L"), LCEBEAM_EPARSE);
+    ck_assert_str_eq(lcebeam_scene_errmsg(s), "--set: key 'L': missing '=' (expected key=value)");
+    ck_assert_int_eq(lcebeam_scene_set_arg(s, "L=-1"), LCEBEAM_EPARSE);
+    ck_assert_double_eq(lcebeam_scene_get_real(s, "L"), 6e-3);   /* unchanged */
+    ck_assert_int_eq(lcebeam_scene_set_arg(NULL, "L=1"), LCEBEAM_EARG);
+    ck_assert_int_eq(lcebeam_scene_set_arg(s, NULL), LCEBEAM_EARG);
+    ck_assert_int_eq(lcebeam_scene_set_arg(s, "L=5e-3"), LCEBEAM_OK);
+    /* the discretization a run takes, and the warning of a coarse dt set by hand */
+    ck_assert_int_eq(lcebeam_scene_discretization(s, d, sizeof d), 0);
+    ck_assert_str_eq(d, "n_z 6 kept (needs 4: h/d = 1.25); n_s 6 kept (needs 4: order 4, turning ~1.2 rad); "
+                        "dt 0.05 s kept (needs <= 0.097 s: cis kinetics: Gamma J = 0.4 /s, 1/tau = 0.0001 /s)");
+    ck_assert_int_eq(lcebeam_scene_set_arg(s, "dt=2"), LCEBEAM_OK);
+    ck_assert_int_eq(lcebeam_scene_discretization(s, d, sizeof d), 1);
+    ck_assert_ptr_nonnull(strstr(d, "dt 2 s as set on the command line (needs <= 0.097 s"));
+    ck_assert_str_eq(lcebeam_scene_warning(s, 0), "dt = 2 s is coarse for the cis kinetics (Gamma J = 0.4 /s, "
+                     "decay = on): expect up to ~2e-02 L on the tip (tol = 0.0001); set dt <= 0.097 s");
+    ck_assert_ptr_null(lcebeam_scene_warning(s, 1));
+    ck_assert_int_eq(lcebeam_scene_discretization(NULL, d, sizeof d), LCEBEAM_EARG);
+    lcebeam_scene_free(def);
+    lcebeam_scene_free(s);
+}
+END_TEST
+
 START_TEST(run_bend_as_the_cli)
 {
     cli("bend", (const char *const[]){"run", "data/bend.scene", NULL});
@@ -545,6 +590,7 @@ int main(void)
     tcase_add_test(tc, version_and_codes);
     tcase_add_test(tc, keys_and_builtin_scenes);
     tcase_add_test(tc, scene_calls);
+    tcase_add_test(tc, scene_calls_of_the_cli);
     tcase_add_test(tc, two_runs_in_two_threads);
     tcase_add_test(tcli, run_bend_as_the_cli);
     tcase_add_test(tcli, run_cancel_and_folder);

@@ -14,6 +14,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "api_impl.h"
 #include "keyref.h"
 #include "lce_alloc.h"
 #include "lce_error.h"
@@ -94,6 +95,8 @@ int lcebeam_key_find(const char *name)
         if (!strcmp(lce_params_key(i), name)) return i;
     return -1;
 }
+
+const char *lcebeam_key_suggest(const char *name) { return name ? lce_params_suggest(name, strlen(name)) : NULL; }
 
 int lcebeam_nscenes(void) { return lce_nscenes; }
 
@@ -207,6 +210,25 @@ int lcebeam_scene_set(lcebeam_scene *sc, const char *key, const char *value)
     return LCEBEAM_OK;
 }
 
+int lcebeam_scene_set_arg(lcebeam_scene *sc, const char *kv)
+{
+    if (!sc) return LCEBEAM_EARG;
+    sc->err[0] = '\0';
+    if (!kv) { snprintf(sc->err, sizeof sc->err, "--set: NULL key=value"); return LCEBEAM_EARG; }
+    lce_params q = sc->p;   /* the scene unchanged on failure */
+    int rc = lce_params_set(&q, kv, sc->err, sizeof sc->err);
+    if (rc != LCE_OK) return rc == LCE_ENOMEM ? LCEBEAM_ENOMEM : LCEBEAM_EPARSE;
+    sc->p = q;
+    return LCEBEAM_OK;
+}
+
+int lcebeam_scene_key_line(const lcebeam_scene *sc, const char *key)
+{
+    int k = lcebeam_key_find(key);
+    if (!sc || k < 0) return LCEBEAM_EARG;
+    return sc->p.line_of[k] > 0 ? sc->p.line_of[k] : sc->p.line_of[k] < 0 ? -1 : 0;
+}
+
 int lcebeam_scene_set_real(lcebeam_scene *sc, const char *key, double value)
 {
     if (!sc) return LCEBEAM_EARG;
@@ -277,6 +299,21 @@ const char *lcebeam_scene_warning(const lcebeam_scene *sc, int i)
 {
     return sc && i >= 0 && i < sc->w.n ? sc->w.msg[i] : NULL;
 }
+
+/* As `lcebeam params` (main.c) says it: lce_split_choose on a scratch copy. */
+int lcebeam_scene_discretization(lcebeam_scene *sc, char *buf, size_t len)
+{
+    if (!sc) return LCEBEAM_EARG;
+    lce_params q;
+    char chosen[512];
+    lce_warn_init(&sc->w);
+    int rc = lce_split_choose(&sc->p, &q, &sc->w, chosen, sizeof chosen);
+    if (rc != LCE_OK) snprintf(chosen, sizeof chosen, "?");
+    if (buf && len) snprintf(buf, len, "%s", chosen);
+    return rc != LCE_OK ? (rc == LCE_ENOMEM ? LCEBEAM_ENOMEM : LCEBEAM_EPARSE) : sc->w.n;
+}
+
+const lce_params *lce_api_scene_params(const lcebeam_scene *sc) { return sc ? &sc->p : NULL; }
 
 int lcebeam_scene_write(const lcebeam_scene *sc, char *buf, size_t len)
 {
