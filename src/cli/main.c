@@ -26,8 +26,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "keyref.h"
+#include "api_impl.h"
 #include "lce_version.h"
+#include "lcebeam.h"
 #include "main_cli.h"
 #include "mesh.h"
 #include "output.h"
@@ -134,48 +135,72 @@ int parse_seconds(const char *opt, const char *arg, double *v)
 }
 
 /* Read argv[2] and the options after it into p (base: the scene as read, before --set);
- * main_cli.h.  Returns 0, or the exit status after saying why. */
-int load_scene(int argc, char **argv, int is_run, lce_params *p, lce_params *base, run_opts *o,
-               scene_opt_fn extra, void *ctx)
+ * main_cli.h.  The scene, --set and the checks go through the public API's scene
+ * (lcebeam.h); p and base are copies of its parameters for the modules it does not cover.
+ * Returns 0, or the exit status after saying why. */
+static int load_scene_h(int argc, char **argv, int is_run, lcebeam_scene **out, lce_params *base, run_opts *o,
+                        scene_opt_fn extra, void *ctx)
 {
     char err[1024];
     memset(o, 0, sizeof *o);
     o->ckpt_every = -1;
-    int used;
-    lce_params_defaults(p);
-    if (lce_params_read_file(p, argv[2], err, sizeof err) != LCE_OK) { msg("%s", err); return EXIT_INPUT; }
-    *base = *p;
-    for (int i = 3; i < argc; i++) {
+    int used, st = 0;
+    lcebeam_scene *sc = NULL;
+    int rc = lcebeam_scene_load(argv[2], &sc, err, sizeof err);
+    if (rc != LCEBEAM_OK) { msg("%s", err); return rc == LCEBEAM_ENOMEM ? EXIT_IO : EXIT_INPUT; }
+    if (base) *base = *lce_api_scene_params(sc);
+    for (int i = 3; i < argc && !st; i++) {
         const char *kv = NULL;
         if (!strcmp(argv[i], "--set")) {
-            if (i + 1 >= argc) { msg("--set: missing key=value"); return EXIT_INPUT; }
+            if (i + 1 >= argc) { msg("--set: missing key=value"); st = EXIT_INPUT; break; }
             kv = argv[++i];
         } else if (!strncmp(argv[i], "--set=", 6)) {
             kv = argv[i] + 6;
         } else if (is_run && !strcmp(argv[i], "--out")) {
-            if (i + 1 >= argc || !argv[i + 1][0]) { msg("--out: missing directory"); return EXIT_INPUT; }
+            if (i + 1 >= argc || !argv[i + 1][0]) { msg("--out: missing directory"); st = EXIT_INPUT; break; }
             o->out = argv[++i];
         } else if (is_run && !strcmp(argv[i], "--force")) {
             o->force = 1;
         } else if (is_run == 1 && !strcmp(argv[i], "--checkpoint-every")) {
-            if (parse_seconds(argv[i], i + 1 < argc ? argv[i + 1] : NULL, &o->ckpt_every)) return EXIT_INPUT;
+            if (parse_seconds(argv[i], i + 1 < argc ? argv[i + 1] : NULL, &o->ckpt_every)) { st = EXIT_INPUT; break; }
             i++;
         } else if (extra && (used = extra(argc, argv, i, ctx)) != 0) {
-            if (used < 0) return -used;
+            if (used < 0) { st = -used; break; }
             i += used - 1;
         } else {
             msg("unknown argument '%s' (try --help)", argv[i]);
-            return EXIT_INPUT;
+            st = EXIT_INPUT;
+            break;
         }
         if (kv) {
-            if (lce_params_set(p, kv, err, sizeof err) != LCE_OK) { msg("%s", err); return EXIT_INPUT; }
+            /* the message as the parser's own err[1024] held it */
+            if ((rc = lcebeam_scene_set_arg(sc, kv)) != LCEBEAM_OK) {
+                snprintf(err, sizeof err, "%s", lcebeam_scene_errmsg(sc));
+                msg("%s", err);
+                st = rc == LCEBEAM_ENOMEM ? EXIT_IO : EXIT_INPUT;
+                break;
+            }
             o->nset++;
         }
     }
-    if (lce_params_validate(p, err, sizeof err) != LCE_OK || lce_mesh_validate(p, err, sizeof err) != LCE_OK) {
+    if (!st && (rc = lcebeam_scene_validate(sc)) != LCEBEAM_OK) {
+        snprintf(err, sizeof err, "%s", lcebeam_scene_errmsg(sc));
         msg("%s", err);
-        return EXIT_INPUT;
+        st = EXIT_INPUT;
     }
+    if (st) lcebeam_scene_free(sc);
+    else *out = sc;
+    return st;
+}
+
+int load_scene(int argc, char **argv, int is_run, lce_params *p, lce_params *base, run_opts *o,
+               scene_opt_fn extra, void *ctx)
+{
+    lcebeam_scene *sc = NULL;
+    int st = load_scene_h(argc, argv, is_run, &sc, base, o, extra, ctx);
+    if (st) return st;
+    *p = *lce_api_scene_params(sc);
+    lcebeam_scene_free(sc);
     return 0;
 }
 
@@ -245,20 +270,20 @@ int provenance(char *buf, size_t len, int argc, char **argv, const lce_params *p
 
 /* ---- commands ------------------------------------------------------------------------ */
 
-static int cmd_params(const lce_params *p)
+/* lcebeam params: all through the public API's scene (lcebeam.h). */
+static int cmd_params(lcebeam_scene *sc)
 {
     char text[16384];
-    lce_params q;
     char chosen[512];
-    lce_warnings w;
-    lce_warn_init(&w);
-    lce_params_warnings(p, &w);
+    const char *w;
+    for (int i = 0, n = lcebeam_scene_nwarnings(sc); i < n; i++) msg("warning: %s", lcebeam_scene_warning(sc, i));
     /* what a run would take from tol (split_tol.c), as a comment: the keys stay as read */
-    if (lce_split_choose(p, &q, &w, chosen, sizeof chosen) != LCE_OK) snprintf(chosen, sizeof chosen, "?");
-    for (int i = 0; i < w.n; i++) msg("warning: %s", w.msg[i]);
-    if (lce_params_write(p, text, sizeof text) < 0) { msg("params: buffer too small"); return EXIT_IO; }
+    lcebeam_scene_discretization(sc, chosen, sizeof chosen);
+    for (int i = 0; (w = lcebeam_scene_warning(sc, i)) != NULL; i++) msg("warning: %s", w);
+    int n = lcebeam_scene_write(sc, text, sizeof text);
+    if (n < 0 || (size_t)n >= sizeof text) { msg("params: buffer too small"); return EXIT_IO; }
     fputs(text, stdout);
-    printf("# discretization a run takes (tol = %g): %s\n", p->tol, chosen);
+    printf("# discretization a run takes (tol = %g): %s\n", lcebeam_scene_get_real(sc, "tol"), chosen);
     return ferror(stdout) || fflush(stdout) ? EXIT_IO : 0;
 }
 
@@ -272,14 +297,14 @@ static int cmd_keys(int argc, char **argv)
         else if (n < 128) only[n++] = argv[i];
     }
     const char *bad = NULL;
-    int rc = lce_keyref_write(stdout, markdown, only, n, &bad);
-    if (rc == LCE_EARG && bad) {
-        const char *sug = lce_params_suggest(bad, strlen(bad));
+    int rc = keyref_write(stdout, markdown, only, n, &bad);
+    if (rc == LCEBEAM_EARG && bad) {
+        const char *sug = lcebeam_key_suggest(bad);
         if (sug) msg("keys: unknown key '%s' (did you mean '%s'?)", bad, sug);
         else msg("keys: unknown key '%s'", bad);
         return EXIT_INPUT;
     }
-    if (rc != LCE_OK || fflush(stdout) != 0) { msg("keys: cannot write the reference"); return EXIT_IO; }
+    if (rc != LCEBEAM_OK || fflush(stdout) != 0) { msg("keys: cannot write the reference"); return EXIT_IO; }
     return 0;
 }
 
@@ -417,7 +442,15 @@ int main(int argc, char **argv)
     }
     lce_params p, base;
     run_opts o;
+    if (is_params) {
+        lcebeam_scene *sc = NULL;
+        int st = load_scene_h(argc, argv, 0, &sc, NULL, &o, NULL, NULL);
+        if (st) return st;
+        st = cmd_params(sc);
+        lcebeam_scene_free(sc);
+        return st;
+    }
     int st = load_scene(argc, argv, is_run, &p, &base, &o, NULL, NULL);
     if (st) return st;
-    return is_params ? cmd_params(&p) : cmd_run(argc, argv, &p, &base, &o);
+    return cmd_run(argc, argv, &p, &base, &o);
 }

@@ -58,6 +58,14 @@ int provenance(char *buf, size_t len, int argc, char **argv, const lce_params *p
 int run_split(int argc, char **argv, lce_split *s, const lce_params *p, const char *dir,
               const lce_out_opts *oo, const char *label, const char *extra);
 
+/* The key reference of `lcebeam keys` (main_keys.c, on the public API only): markdown = 0
+ * plain text (wrapped for a terminal), 1 the Markdown of docs/keys.md.  only (n names,
+ * n = 0: all) restricts it to those keys, without the conventions.  LCEBEAM_OK,
+ * LCEBEAM_EARG (a name in only is not a key: *bad points to it), LCEBEAM_ENOMEM or
+ * LCEBEAM_EIO (a write failed). */
+#include <stdio.h>
+int keyref_write(FILE *f, int markdown, const char *const *only, int n, const char **bad);
+
 /* "--checkpoint-every S": S >= 0 into *v, or the exit status after saying why. */
 int parse_seconds(const char *opt, const char *arg, double *v);
 

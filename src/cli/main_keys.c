@@ -1,12 +1,18 @@
-/* keyref.c -- the key reference of `lcebeam keys` and docs/keys.md (keyref.h). */
-#include "keyref.h"
-
+/* main_keys.c -- the key reference of `lcebeam keys` and docs/keys.md (main_cli.h):
+ * every scene key with its unit, meaning, allowed range, default and the values the
+ * shipped scenes give it, and the conventions (angles, faces, signs).  Plain text for a
+ * terminal, Markdown for docs/keys.md (`make docs`; a test fails when the committed file
+ * differs).  All of it from the public API (lcebeam.h): the key table (lcebeam_key_info)
+ * and the shipped scenes the library embeds (lcebeam_scene_load_builtin), so the
+ * reference is the same wherever the program runs and cannot drift from the table.
+ */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "lce_alloc.h"
-#include "params.h"
+#include "lcebeam.h"
+#include "main_cli.h"
 
 /* The conventions: what every key's sign and direction refers to (the paper's
  * Sec. 2 and Fig. 1, with the choices the paper leaves open). */
@@ -94,10 +100,10 @@ static void num(char *buf, size_t len, double v)
 }
 
 /* "0 < L <= 10", "1 <= n_s <= 100000" or "on, off" */
-static void allowed(const lce_key_info *k, char *buf, size_t len)
+static void allowed(const lcebeam_key *k, char *buf, size_t len)
 {
     char lo[32], hi[32];
-    if (k->kind == LCE_KEY_WORD) {
+    if (k->kind == LCEBEAM_KEY_WORD) {
         size_t o = 0;
         buf[0] = '\0';
         for (int i = 0; k->words[i] && o < len; i++)
@@ -109,20 +115,20 @@ static void allowed(const lce_key_info *k, char *buf, size_t len)
     snprintf(buf, len, "%s %s %s <= %s", lo, k->lo_open ? "<" : "<=", k->name, hi);
 }
 
-static void value_of(const lce_key_info *k, double v, char *buf, size_t len)
+static void value_of(const lcebeam_key *k, double v, char *buf, size_t len)
 {
-    if (k->kind == LCE_KEY_WORD) snprintf(buf, len, "%s", k->words[(int)v]);
-    else if (k->kind == LCE_KEY_INT) snprintf(buf, len, "%d", (int)v);
+    if (k->kind == LCEBEAM_KEY_WORD) snprintf(buf, len, "%s", k->words[(int)v]);
+    else if (k->kind == LCEBEAM_KEY_INT) snprintf(buf, len, "%d", (int)v);
     else num(buf, len, v);
 }
 
-/* The value scene s gives key i, into buf; 0 when the scene leaves it at the default. */
-static int scene_value(const lce_params *sp, int i, const lce_key_info *k, char *buf, size_t len)
+/* The value scene sp gives key k, into buf; 0 when the scene leaves it at the default. */
+static int scene_value(const lcebeam_scene *sp, const lcebeam_key *k, char *buf, size_t len)
 {
-    if (sp->line_of[i] <= 0) return 0;
-    char v[64];
-    lce_params_format(sp, i, v, sizeof v);
-    if (k->kind == LCE_KEY_REAL) {
+    if (lcebeam_scene_key_line(sp, k->name) <= 0) return 0;
+    char v[64] = "";
+    lcebeam_scene_get(sp, k->name, v, sizeof v);
+    if (k->kind == LCEBEAM_KEY_REAL) {
         num(buf, len, strtod(v, NULL));
     } else {
         snprintf(buf, len, "%s", v);
@@ -151,7 +157,7 @@ static int conventions(FILE *f, int markdown)
     return bad;
 }
 
-static int key_text(FILE *f, int i, const lce_key_info *k, const lce_params *sc)
+static int key_text(FILE *f, const lcebeam_key *k, lcebeam_scene *const *sc)
 {
     char def[64], rng[160], v[64];
     int bad = 0;
@@ -161,16 +167,16 @@ static int key_text(FILE *f, int i, const lce_key_info *k, const lce_params *sc)
     bad |= wrapped(f, k->doc, 6, 6, 88);
     bad |= out(f, "      scenes:");
     int any = 0;
-    for (int s = 0; s < lce_nscenes; s++)
-        if (scene_value(&sc[s], i, k, v, sizeof v)) {
-            bad |= fprintf(f, "%s %s %s", any ? "," : "", lce_scenes[s].name, v) < 0;
+    for (int s = 0; s < lcebeam_nscenes(); s++)
+        if (scene_value(sc[s], k, v, sizeof v)) {
+            bad |= fprintf(f, "%s %s %s", any ? "," : "", lcebeam_scene_builtin_name(s), v) < 0;
             any = 1;
         }
     bad |= out(f, any ? "\n" : " none (the default applies)\n");
     return bad;
 }
 
-static int key_markdown(FILE *f, int i, const lce_key_info *k, const lce_params *sc)
+static int key_markdown(FILE *f, const lcebeam_key *k, lcebeam_scene *const *sc)
 {
     char def[64], rng[160], v[64];
     int bad = 0;
@@ -179,8 +185,8 @@ static int key_markdown(FILE *f, int i, const lce_key_info *k, const lce_params 
     bad |= fprintf(f, "| `%s` | %s | ", k->name, k->unit) < 0;
     bad |= md(f, k->doc);
     bad |= fprintf(f, " | %s | %s |", def, rng) < 0;
-    for (int s = 0; s < lce_nscenes; s++)
-        bad |= fprintf(f, " %s |", scene_value(&sc[s], i, k, v, sizeof v) ? v : "") < 0;
+    for (int s = 0; s < lcebeam_nscenes(); s++)
+        bad |= fprintf(f, " %s |", scene_value(sc[s], k, v, sizeof v) ? v : "") < 0;
     bad |= out(f, "\n");
     return bad;
 }
@@ -211,48 +217,52 @@ static int group_header(FILE *f, int markdown, const char *title)
     int bad = 0;
     if (!markdown) return fprintf(f, "%s\n", title) < 0;
     bad |= fprintf(f, "## %s\n\n| key | unit | meaning | default | allowed |", title) < 0;
-    for (int s = 0; s < lce_nscenes; s++) bad |= fprintf(f, " %s |", lce_scenes[s].name) < 0;
+    for (int s = 0; s < lcebeam_nscenes(); s++) bad |= fprintf(f, " %s |", lcebeam_scene_builtin_name(s)) < 0;
     bad |= out(f, "\n|---|---|---|---|---|");
-    for (int s = 0; s < lce_nscenes; s++) bad |= out(f, "---|");
+    for (int s = 0; s < lcebeam_nscenes(); s++) bad |= out(f, "---|");
     bad |= out(f, "\n");
     return bad;
 }
 
-int lce_keyref_write(FILE *f, int markdown, const char *const *only, int n, const char **bad_name)
+static void free_scenes(lcebeam_scene **sc, int n)
+{
+    for (int s = 0; s < n; s++) lcebeam_scene_free(sc[s]);
+    free(sc);
+}
+
+int keyref_write(FILE *f, int markdown, const char *const *only, int n, const char **bad_name)
 {
     for (int j = 0; j < n; j++) {
-        int known = 0;
-        for (int i = 0; i < lce_params_nkeys(); i++) known |= !strcmp(lce_params_key(i), only[j]);
-        if (!known) {
+        if (lcebeam_key_find(only[j]) < 0) {
             if (bad_name) *bad_name = only[j];
-            return LCE_EARG;
+            return LCEBEAM_EARG;
         }
     }
-    lce_params *sc = lce_calloc((size_t)lce_nscenes, sizeof *sc);
-    if (!sc) return LCE_ENOMEM;
-    for (int s = 0; s < lce_nscenes; s++) {
+    const int ns = lcebeam_nscenes();
+    lcebeam_scene **sc = calloc(ns > 0 ? (size_t)ns : 1, sizeof *sc);
+    if (!sc) return LCEBEAM_ENOMEM;
+    for (int s = 0; s < ns; s++) {
         char err[256];
-        lce_params_defaults(&sc[s]);
-        if (lce_params_read_buffer(&sc[s], lce_scenes[s].path, lce_scenes[s].text, strlen(lce_scenes[s].text),
-                                   err, sizeof err) != LCE_OK) {
-            lce_free(sc);
-            return LCE_EARG;
+        int rc = lcebeam_scene_load_builtin(lcebeam_scene_builtin_name(s), &sc[s], err, sizeof err);
+        if (rc != LCEBEAM_OK) {
+            free_scenes(sc, s);
+            return rc == LCEBEAM_ENOMEM ? LCEBEAM_ENOMEM : LCEBEAM_EARG;
         }
     }
     int bad = 0;
     if (n == 0) bad |= header(f, markdown) | conventions(f, markdown);
     const char *group = NULL;
-    for (int i = 0; i < lce_params_nkeys(); i++) {
-        lce_key_info k;
-        lce_params_key_info(i, &k);
+    for (int i = 0; i < lcebeam_nkeys(); i++) {
+        lcebeam_key k;
+        lcebeam_key_info(i, &k);
         if (!wanted(k.name, only, n)) continue;
         if (!group || strcmp(group, k.group)) {
             if (group) bad |= out(f, "\n");
             bad |= group_header(f, markdown, k.group);
             group = k.group;
         }
-        bad |= markdown ? key_markdown(f, i, &k, sc) : key_text(f, i, &k, sc);
+        bad |= markdown ? key_markdown(f, &k, sc) : key_text(f, &k, sc);
     }
-    lce_free(sc);
-    return bad ? LCE_EIO : LCE_OK;
+    free_scenes(sc, ns);
+    return bad ? LCEBEAM_EIO : LCEBEAM_OK;
 }
