@@ -690,6 +690,45 @@ START_TEST(the_shortened_bend_with_inertia_keeps_tol)
 }
 END_TEST
 
+/* T_max, the beam's largest temperature (docs/output.md), on n_s = 6 .. 96 against 192:
+ * the history's max error and its observed order, over t_end (adapt = off: the same steps). */
+static hist_t HT[6];
+static void tmax_errors(const char *t_end, double e[5])
+{
+    static const char *const ns[6] = {"n_s=6", "n_s=12", "n_s=24", "n_s=48", "n_s=96", "n_s=192"};
+    for (int k = 0; k < 6; k++) {
+        const char *const sets[] = {ns[k], t_end, "adapt=off", NULL};
+        run_hist("bend", sets, &HT[k], NULL);
+    }
+    for (int k = 0; k < 5; k++) e[k] = col_diff(&HT[k], &HT[5], "T_max");
+    fprintf(stderr, "bend %s: max |T_max - T_max(n_s = 192)| [K], n_s = 6 .. 96:", t_end);
+    for (int k = 0; k < 5; k++) fprintf(stderr, " %.3e", e[k]);
+    fprintf(stderr, "; orders");
+    for (int k = 0; k < 4; k++) fprintf(stderr, " %.2f", log2(e[k] / e[k + 1]));
+    fprintf(stderr, "\n");
+}
+
+START_TEST(t_max_is_the_beams_maximum_to_third_order)
+{
+    /* The sections alone (the old T_max) missed the end's value by the slope times the
+     * first section's distance: first order, 0.336 K on n_s = 6 over 30 s, 0.0087 K over 3 s
+     * (second order there: the clamp is the hottest point and T is flat at it).  The
+     * quadratic through three sections, extrapolated to the end or maximized between them:
+     * measured over 3 s (the clamp) 1.6e-4, 1.0e-5, 6.6e-7, 4.1e-8, 2.4e-9 K, order 3.9 ..
+     * 4.1; over 10 s (an interior maximum near the tip from 7.5 s on) 2.1e-2, 7.0e-3,
+     * 1.1e-3, 6.5e-5, 4.6e-6 K: order 1.6, 2.7 before the peak is resolved, then 4.1, 3.8.
+     * The linear extrapolation instead: 3.2e-2 .. 9.5e-5 K over 3 s, order 2. */
+    double e[5];
+    tmax_errors("t_end=3", e);
+    for (int k = 0; k < 4; k++) ck_assert_double_ge(log2(e[k] / e[k + 1]), 3.0);
+    ck_assert_double_le(e[0], 2e-4);
+    tmax_errors("t_end=10", e);
+    for (int k = 2; k < 4; k++) ck_assert_double_ge(log2(e[k] / e[k + 1]), 3.0);
+    ck_assert_double_le(e[0], 0.03);
+    ck_assert_double_le(e[1], 0.01);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("accuracy");
@@ -711,6 +750,7 @@ int main(void)
     tcase_add_test(tc, fast_cis_kinetics_get_their_step);
     tcase_add_test(tc, the_scene_defaults_keep_their_step);
     tcase_add_test(tc, the_heat_stage_keeps_tol_at_photostress_j1000);
+    tcase_add_test(tc, t_max_is_the_beams_maximum_to_third_order);
     suite_add_tcase(su, tc);
     TCase *tt = tcase_create("tol issue21");   /* CK_RUN_CASE="tol issue21": ~15 s */
     tcase_set_timeout(tt, 120);

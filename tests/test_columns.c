@@ -108,7 +108,7 @@ START_TEST(history_columns_clamped_free_spontaneous_arc)
     lce_split *s = frozen_run("bend", &q, NULL);
     const lce_params *p = s->p;
     const double h = p->h, dz = h / s->n_z, L = p->L, ps = p->probe_S;
-    const double ztop = 0.5 * h - 0.5 * dz, s_last = s->S_cs[s->n_cs - 1] / L;
+    const double ztop = 0.5 * h - 0.5 * dz;
     double tip[3];
     spont_shape(p, &q, L, &tip[0], &tip[1], &tip[2]);
     ck_assert_int_eq(TH.n, 2);
@@ -119,7 +119,8 @@ START_TEST(history_columns_clamped_free_spontaneous_arc)
         {"tip_y", tip[1], 2e-10 * L},
         {"stress", 0.0, 1e-9},                          /* f = 0: no force anywhere [Pa] */
         {"nc_avg", q.a0, 1e-14},                        /* volume mean: a linear in S, z */
-        {"T_max", p->T_0 + pc(&q, s_last) + q.d * ztop, 1e-11},  /* last section, top layer */
+        /* the beam's maximum: T at S = L (extrapolated, exact for T linear in S), top layer */
+        {"T_max", p->T_0 + pc(&q, 1.0) + q.d * ztop, 1e-11},
         {"E_kin", 0.0, 0.0},
         {"E_el", 0.0, 1e-20},                           /* the spontaneous state */
         {"E_tot", 0.0, 1e-20},

@@ -393,6 +393,70 @@ static const char *const SHAPE_COLS[] = {"t", "S", "x", "y", "theta"};
 static const char *const PROF_COLS[] = {"t", "z", "nc", "T"};
 
 /* The values of one history row (HIST_COLS) of the accepted state, dt the step taken. */
+/* T_max: the beam's largest temperature, to third order in the mesh (docs/output.md).
+ * In each layer, the quadratic through three neighbouring cross-sections (probe excluded)
+ * that share one lit value (no lit edge among them: T has no conduction along S and jumps
+ * there) is maximized over the stretch it stands for: the ends' triples over [0, S_0] and
+ * [S_last, L] (extrapolated), every local maximum's over its neighbours' span; an end
+ * whose triple straddles a lit edge takes the line through its two nearest sections if they
+ * share one.  The sections' own values bound it from below. */
+static double quad_max(const lce_split *s, const double *T, int j, int k0, int m, double a, double b)
+{
+    const int nz = s->n_z;
+    double x[3], y[3], best = -INFINITY;
+    for (int i = 0; i < m; i++) x[i] = s->S_cs[k0 + i], y[i] = T[(size_t)(k0 + i) * nz + j];
+    double at[3] = {a, b, a};
+    int na = 2;
+    if (m == 3) {   /* the vertex of the parabola, if inside [a, b] */
+        double d1 = (y[1] - y[0]) / (x[1] - x[0]), d2 = (y[2] - y[1]) / (x[2] - x[1]);
+        double c2 = (d2 - d1) / (x[2] - x[0]);
+        if (c2 < 0) {
+            double xv = 0.5 * (x[0] + x[1]) - d1 / (2.0 * c2);
+            if (xv > a && xv < b) at[na++] = xv;
+        }
+    }
+    for (int q = 0; q < na; q++) {   /* Lagrange form at at[q] */
+        double v = 0.0;
+        for (int u = 0; u < m; u++) {
+            double w = 1.0;
+            for (int c = 0; c < m; c++)
+                if (c != u) w *= (at[q] - x[c]) / (x[u] - x[c]);
+            v += w * y[u];
+        }
+        best = fmax(best, v);
+    }
+    return best;
+}
+
+static double beam_tmax(const lce_split *s, const double *T)
+{
+    const int nz = s->n_z, n = s->n_cs;
+    const double *lit = s->lit;
+    double tmax = -INFINITY;
+    for (int i = 0; i < n * nz; i++) tmax = fmax(tmax, T[i]);
+    for (int j = 0; j < nz; j++) {
+        for (int e = 0; e < 2 && n >= 2; e++) {   /* the ends */
+            int m = n >= 3 ? 3 : 2;
+            int k0 = e ? n - m : 0;
+            while (m >= 2 && lit[k0] != lit[k0 + m - 1]) {   /* drop the far section */
+                m--;
+                if (e) k0++;
+            }
+            if (m < 2) continue;
+            double a = e ? s->S_cs[n - 1] : s->S[0], b = e ? s->S[s->n_s] : s->S_cs[0];
+            tmax = fmax(tmax, quad_max(s, T, j, k0, m, a, b));
+        }
+        for (int i = 1; i + 1 < n; i++) {   /* the local maxima between sections */
+            const double *y = T + j;
+            double yi = y[(size_t)i * nz];
+            if (yi < y[(size_t)(i - 1) * nz] || yi < y[(size_t)(i + 1) * nz]) continue;
+            if (lit[i - 1] != lit[i] || lit[i + 1] != lit[i]) continue;
+            tmax = fmax(tmax, quad_max(s, T, j, i - 1, 3, s->S_cs[i - 1], s->S_cs[i + 1]));
+        }
+    }
+    return tmax;
+}
+
 static void history_values(const lce_split *s, double dt, double *v_out)
 {
     const lce_params *p = s->p;
@@ -407,7 +471,7 @@ static void history_values(const lce_split *s, double dt, double *v_out)
         ncv += m / nz * (s->S[c / nq + 1] - s->S[c / nq]) / nq;
     }
     if (T)
-        for (int i = 0; i < s->n_cs * nz; i++) tmax = fmax(tmax, T[i]);
+        tmax = beam_tmax(s, T);
     const double *ncp = nc + (size_t)pc * nz;
     const double *Tp = T ? T + (size_t)pc * nz : NULL;
     double ncm = 0.0, tm = NAN;
