@@ -693,15 +693,16 @@ END_TEST
 /* T_max, the beam's largest temperature (docs/output.md), on n_s = 6 .. 96 against 192:
  * the history's max error and its observed order, over t_end (adapt = off: the same steps). */
 static hist_t HT[6];
-static void tmax_errors(const char *t_end, double e[5])
+static void tmax_errors(const char *t_end, const char *lit, double e[5])
 {
     static const char *const ns[6] = {"n_s=6", "n_s=12", "n_s=24", "n_s=48", "n_s=96", "n_s=192"};
     for (int k = 0; k < 6; k++) {
-        const char *const sets[] = {ns[k], t_end, "adapt=off", NULL};
+        const char *const sets[] = {ns[k], t_end, "adapt=off", lit ? lit : "lit_to=1",
+                                    lit ? "alpha=0.6" : "alpha=0", NULL};
         run_hist("bend", sets, &HT[k], NULL);
     }
     for (int k = 0; k < 5; k++) e[k] = col_diff(&HT[k], &HT[5], "T_max");
-    fprintf(stderr, "bend %s: max |T_max - T_max(n_s = 192)| [K], n_s = 6 .. 96:", t_end);
+    fprintf(stderr, "bend %s %s: max |T_max - T_max(n_s = 192)| [K], n_s = 6 .. 96:", t_end, lit ? lit : "");
     for (int k = 0; k < 5; k++) fprintf(stderr, " %.3e", e[k]);
     fprintf(stderr, "; orders");
     for (int k = 0; k < 4; k++) fprintf(stderr, " %.2f", log2(e[k] / e[k + 1]));
@@ -717,14 +718,20 @@ START_TEST(t_max_is_the_beams_maximum_to_third_order)
      * measured over 3 s (the clamp) 1.6e-4, 1.0e-5, 6.6e-7, 4.1e-8, 2.4e-9 K, order 3.9 ..
      * 4.1; over 10 s (an interior maximum near the tip from 7.5 s on) 2.1e-2, 7.0e-3,
      * 1.1e-3, 6.5e-5, 4.6e-6 K: order 1.6, 2.7 before the peak is resolved, then 4.1, 3.8.
-     * The linear extrapolation instead: 3.2e-2 .. 9.5e-5 K over 3 s, order 2. */
+     * The linear extrapolation instead: 3.2e-2 .. 9.5e-5 K over 3 s, order 2.  A lit edge
+     * is an end too (no conduction along S): lit_to = 0.5 with the light at alpha = 0.6
+     * over 10 s, 3.4e-2, 6.5e-3, 1.9e-3, 1.5e-4, 8.4e-6 K (order 2.4, 1.8, 3.7, 4.1); with
+     * the beam's ends alone first order, 6.2e-2 .. 1.3e-3 K. */
     double e[5];
-    tmax_errors("t_end=3", e);
+    tmax_errors("t_end=3", NULL, e);
     for (int k = 0; k < 4; k++) ck_assert_double_ge(log2(e[k] / e[k + 1]), 3.0);
     ck_assert_double_le(e[0], 2e-4);
-    tmax_errors("t_end=10", e);
+    tmax_errors("t_end=10", NULL, e);
     for (int k = 2; k < 4; k++) ck_assert_double_ge(log2(e[k] / e[k + 1]), 3.0);
     ck_assert_double_le(e[0], 0.03);
+    ck_assert_double_le(e[1], 0.01);
+    tmax_errors("t_end=10", "lit_to=0.5", e);
+    for (int k = 2; k < 4; k++) ck_assert_double_ge(log2(e[k] / e[k + 1]), 3.0);
     ck_assert_double_le(e[1], 0.01);
 }
 END_TEST

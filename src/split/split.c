@@ -395,11 +395,12 @@ static const char *const PROF_COLS[] = {"t", "z", "nc", "T"};
 /* The values of one history row (HIST_COLS) of the accepted state, dt the step taken. */
 /* T_max: the beam's largest temperature, to third order in the mesh (docs/output.md).
  * In each layer, the quadratic through three neighbouring cross-sections (probe excluded)
- * that share one lit value (no lit edge among them: T has no conduction along S and jumps
- * there) is maximized over the stretch it stands for: the ends' triples over [0, S_0] and
- * [S_last, L] (extrapolated), every local maximum's over its neighbours' span; an end
- * whose triple straddles a lit edge takes the line through its two nearest sections if they
- * share one.  The sections' own values bound it from below. */
+ * that share one lit value (T has no conduction along S and jumps at a lit edge) is
+ * maximized over the stretch it stands for: at each end of a run of sections of one lit
+ * value that ends on a node (the beam's ends S = 0, L and the lit edges the mesh puts nodes
+ * on), the three nearest, extrapolated to the node (the line through two in a run of two);
+ * at every local maximum, it and its neighbours over their span.  The sections' own values
+ * bound it from below. */
 static double quad_max(const lce_split *s, const double *T, int j, int k0, int m, double a, double b)
 {
     const int nz = s->n_z;
@@ -435,16 +436,14 @@ static double beam_tmax(const lce_split *s, const double *T)
     double tmax = -INFINITY;
     for (int i = 0; i < n * nz; i++) tmax = fmax(tmax, T[i]);
     for (int j = 0; j < nz; j++) {
-        for (int e = 0; e < 2 && n >= 2; e++) {   /* the ends */
-            int m = n >= 3 ? 3 : 2;
-            int k0 = e ? n - m : 0;
-            while (m >= 2 && lit[k0] != lit[k0 + m - 1]) {   /* drop the far section */
-                m--;
-                if (e) k0++;
-            }
+        for (int a = 0, b; a < n; a = b + 1) {   /* each run of sections of one lit value */
+            for (b = a; b + 1 < n && lit[b + 1] == lit[a]; b++) {}
+            const int m = b - a + 1 < 3 ? b - a + 1 : 3, nq = s->nq;
             if (m < 2) continue;
-            double a = e ? s->S_cs[n - 1] : s->S[0], b = e ? s->S[s->n_s] : s->S_cs[0];
-            tmax = fmax(tmax, quad_max(s, T, j, k0, m, a, b));
+            if (a % nq == 0)   /* the run starts at a node: the beam's end or a lit edge */
+                tmax = fmax(tmax, quad_max(s, T, j, a, m, s->S[a / nq], s->S_cs[a]));
+            if ((b + 1) % nq == 0)
+                tmax = fmax(tmax, quad_max(s, T, j, b - m + 1, m, s->S_cs[b], s->S[b / nq + 1]));
         }
         for (int i = 1; i + 1 < n; i++) {   /* the local maxima between sections */
             const double *y = T + j;
