@@ -258,6 +258,10 @@ def test_ctrl_c_stops_after_a_whole_step_and_leaks_nothing():
     """In a child Python (pytest owns this one's SIGINT): SIGINT 0.3 s into a ~5 s run."""
     code = r"""
 import os, signal, threading, time, gc, lcebeam
+# Python's own Ctrl-C handler even where this process was started with SIGINT ignored
+# (a background job of a shell without job control inherits SIG_IGN, and Python then
+# leaves it so): the test is of the package's answer to KeyboardInterrupt
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sc = lcebeam.load("oscill")          # t_end = 10 s: several seconds of solving
 base = lcebeam.live_blocks()
 threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
