@@ -48,8 +48,10 @@ typedef struct {
      * the time integrator's numerical dissipation (0 to the Newton tolerance at
      * rho_inf = 1; quasi-static: the trapezoid's error along the equilibrium path). */
     double W_light, W_diss, W_num;
-    double err_coef;            /* dynamic: beta - 1/6 of the time integrator, local position
-                                 * error ~ err_coef dt^2 |a_{n+1} - a_n| (Zienkiewicz-Xie) */
+    double err_coef;            /* dynamic: beta - 1/6 + (am - af)/2 of the time integrator,
+                                 * local position error ~ err_coef dt^2 |a_{n+1} - a_n|
+                                 * (Zienkiewicz-Xie's beta - 1/6, shifted: generalized-alpha's
+                                 * a_n is the acceleration at t_n + (am - af) dt) */
     int newton_iters;           /* Newton iterations = linear solves of the last
                                  * lce_rod_step (all load sub-steps; 0: closed form) */
     long newton_total;          /* over the run */

@@ -57,7 +57,10 @@ void rod_ga_set(rod_ga *g, double rho)
     g->rf = af / (1.0 - af);
     g->cN = 1.0 / (1.0 - af);
     g->cN0 = af / (1.0 - af);
-    g->err = b - 1.0 / 6.0;
+    /* local position error e = err dt^2 (a_{n+1} - a_n): Newmark's beta - 1/6, plus
+     * (am - af)/2 because the scheme's a_n is the acceleration at t_n + (am - af) dt
+     * (Zienkiewicz-Xie's estimate is for a_n = a(t_n); test_review measures it) */
+    g->err = b - 1.0 / 6.0 + 0.5 * (am - af);
     g->uses_a = g->ca != 0.0 || g->kva != 0.0;
 
 }

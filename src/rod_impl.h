@@ -62,7 +62,7 @@ typedef struct {
     double cN, cN0;    /* elastic axial force at n+1: N_{n+1} = cN N_af - cN0 N_n */
     double vq, vv, va; /* v_{n+1} = vq dq/dt + vv v_n + dt va a_n */
     double aq, aa;     /* a_{n+1} = aq (dq - dt v_n)/dt^2 + aa a_n */
-    double err;        /* beta - 1/6: local position error ~ err dt^2 |a_{n+1} - a_n| */
+    double err;        /* beta - 1/6 + (am - af)/2: local position error ~ err dt^2 |a_{n+1} - a_n| */
     int uses_a;        /* the step needs a_n (rho < 1): an initial acceleration */
 
 } rod_ga;
