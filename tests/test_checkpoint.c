@@ -77,8 +77,10 @@ static void write_one(lce_split *s, const char *dir)
 }
 
 /* the scenes and variants that carry more state: Newton with gravity (the LU reuse),
- * shading, damping, decay with CN heat */
+ * shading (and a beam curled into its own shadow by the checkpoint: the shade history
+ * then enters the next steps), damping, decay with CN heat */
 static const struct { const char *scene, *kv; } RT[] = {
+    {"bend", "shadow=on C_ch=1e-1"},
     {"photostress", NULL}, {"bend", NULL}, {"oscill", NULL}, {"bend", "gravity=9.81"},
     {"bend", "shadow=on"}, {"oscill", "damping=0.5"}, {"photostress", "decay=on"}, {"bend", "heat_model=cn"},
     {"oscill", "rho_inf=0.8"}, {"oscill", "eta=2e3"}, {"oscill", "tip_mass=2e-7"}, {"bend", "tip_force_y=1e-7"}};
@@ -88,7 +90,11 @@ START_TEST(round_trip_and_next_steps)
     for (size_t k = 0; k < sizeof RT / sizeof *RT; k++) {
         lce_params p;
         load(&p, RT[k].scene);
-        if (RT[k].kv) set(&p, RT[k].kv);
+        if (RT[k].kv) {   /* one setting, or several separated by spaces */
+            char kv[128], *save = NULL;
+            snprintf(kv, sizeof kv, "%s", RT[k].kv);
+            for (char *w = strtok_r(kv, " ", &save); w; w = strtok_r(NULL, " ", &save)) set(&p, w);
+        }
         lce_split *a = lce_split_alloc(&p, NULL), *b = lce_split_alloc(&p, NULL);
         ck_assert(a && b);
         ck_assert_int_eq(run_to(a, 20 * p.dt, NULL, NULL), LCE_OK);
@@ -128,8 +134,11 @@ START_TEST(round_trip_and_next_steps)
         ny = state_bytes(b, y, sizeof y);
         ck_assert_msg(nx == ny && !memcmp(x, y, nx), "%s %s: the restored solver's next steps differ", RT[k].scene,
                       RT[k].kv ? RT[k].kv : "");
-        fprintf(stderr, "%s %s: restored state and 5 further steps bit-identical (%zu bytes)\n", RT[k].scene,
-                RT[k].kv ? RT[k].kv : "", nx);
+        lce_split_stats sa;
+        lce_split_get_stats(a, &sa);
+        fprintf(stderr, "%s %s: restored state and 5 further steps bit-identical (%zu bytes; %ld shaded steps)\n",
+                RT[k].scene, RT[k].kv ? RT[k].kv : "", nx, sa.shaded_steps);
+        if (RT[k].kv && strstr(RT[k].kv, "C_ch")) ck_assert_int_gt(sa.shaded_steps, 5);
         rm_tmp();
         lce_split_free(a);
         lce_split_free(b);

@@ -137,6 +137,30 @@ static void loaded_tip(const lce_params *p, int n, double *tip)
     lce_rod_free(r);
 }
 
+START_TEST(an_axial_tip_load_stretches_by_FL_over_EA)
+{
+    /* a straight cantilever under an axial tip load F (tension and compression below
+     * buckling) carries N = F everywhere: the tip at L (1 + F/(E A)) exactly (eq. 8's
+     * extensible rod) */
+    const double F[2] = {2e-4, -2e-4};
+    for (int c = 0; c < 2; c++) {
+        lce_params p;
+        lce_params_defaults(&p);
+        p.bc = LCE_BC_CLAMPED_FREE;
+        p.J = 0.0;
+        p.tip_angle0 = 0.0;
+        p.tip_force_x = F[c];
+        double tip[3];
+        loaded_tip(&p, 8, tip);
+        const double want = p.L * (1.0 + F[c] / (p.E * lce_area(&p)));
+        fprintf(stderr, "axial tip load %+.0e N: tip x - L %.6e m, F L/(E A) %.6e m, tip y %.1e m\n", F[c],
+                tip[0] - p.L, want - p.L, tip[1]);
+        ck_assert_double_lt(fabs(tip[0] - want), 1e-9 * fabs(want - p.L));
+        ck_assert_double_lt(fabs(tip[1]), 1e-12 * p.L);
+    }
+}
+END_TEST
+
 START_TEST(the_a_priori_bounds_hold_the_loads)
 {
     /* tol's turning bound (lce_split_turning: the linear elastica's tip angle, q L^3/(6 EI)
@@ -208,6 +232,48 @@ START_TEST(the_shadow_polyline_holds_every_section)
     fprintf(stderr, "shadow polyline, bend quad_s = 2, n_s = %d: %zu vertices, %d sections missing\n", n, vx->n,
             missing);
     ck_assert_int_eq(missing, 0);
+    lce_split_free(s);
+}
+END_TEST
+
+typedef struct { double worst; int shaded; } shade_consistency;
+
+static void consistency_probe(const lce_split *s, void *vctx)
+{
+    shade_consistency *c = vctx;
+    static lce_state st;
+    lce_state_init(&st);
+    lce_split_state((lce_split *)s, &st);
+    const lce_state_var *l0 = lce_state_find(&st, "shade.lit0"), *l1 = lce_state_find(&st, "shade.lit1");
+    ck_assert(l0 && l1 && l0->n == l1->n);
+    const double *a = l0->ptr, *b = l1->ptr;
+    int any = 0;
+    for (int i = 0; i < s->n_cs; i++) {
+        if (!(s->lit[i] > 0.0)) continue;
+        c->worst = fmax(c->worst, fabs(a[i] - b[i]) / s->lit[i]);
+        any |= a[i] < s->lit[i];
+    }
+    c->shaded += any;
+}
+
+START_TEST(the_shaded_light_is_the_light_of_the_shape_reached)
+{
+    /* the staggered iteration's fixed point: the light a step takes at its end (shade.lit1,
+     * from the rod's last iterate) is the shading of the shape it ends at (shade.lit0,
+     * recomputed at accept), to the split's tolerance -- not the shading of the first
+     * guess (the shape extrapolated from the last two steps: 0.5 off) */
+    lce_params p;
+    load(&p, "bend");
+    const char *kv[] = {"C_ch=3e-2", "quad_s=1", "n_s=16", "n_z=8", "adapt=off", "dt=0.1", "shadow=on"};
+    for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++) set(&p, kv[i]);
+    lce_split *s = lce_split_alloc(&p, NULL);
+    ck_assert_ptr_nonnull(s);
+    shade_consistency c = {0.0, 0};
+    ck_assert_int_eq(run_to(s, 6.0, consistency_probe, &c), LCE_OK);
+    fprintf(stderr, "shaded light at the step's end against the shape reached: %d shaded states, largest "
+            "difference %.2e of the unshaded light\n", c.shaded, c.worst);
+    ck_assert_int_gt(c.shaded, 20);
+    ck_assert_double_lt(c.worst, 1e-2);   /* measured 1.1e-3 (an edge moves with the last iterate) */
     lce_split_free(s);
 }
 END_TEST
@@ -632,11 +698,13 @@ int main(void)
     TCase *t = tcase_create("tol");
     tcase_add_test(t, the_order_tol_claims_is_the_order_measured);
     tcase_add_test(t, the_vibration_budget_frequency_has_the_tip_mass);
+    tcase_add_test(t, an_axial_tip_load_stretches_by_FL_over_EA);
     tcase_add_test(t, the_a_priori_bounds_hold_the_loads);
     suite_add_tcase(s, t);
     TCase *o = tcase_create("outputs");
     tcase_set_timeout(o, 60);
     tcase_add_test(o, the_shadow_polyline_holds_every_section);
+    tcase_add_test(o, the_shaded_light_is_the_light_of_the_shape_reached);
     tcase_add_test(o, the_kelvin_voigt_stress_of_a_half_strained_bar);
     tcase_add_test(o, the_cycle_energy_is_the_sup_within_each_cycle);
     suite_add_tcase(s, o);
