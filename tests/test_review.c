@@ -236,24 +236,23 @@ START_TEST(the_shadow_polyline_holds_every_section)
 }
 END_TEST
 
-typedef struct { double worst; int shaded; } shade_consistency;
-
-static void consistency_probe(const lce_split *s, void *vctx)
+/* After an accepted step: the largest |lit0 - lit1| over the unshaded light, and whether
+ * any section is shaded. */
+static void consistency_check(lce_split *s, double *worst, int *shaded)
 {
-    shade_consistency *c = vctx;
     static lce_state st;
     lce_state_init(&st);
-    lce_split_state((lce_split *)s, &st);
+    lce_split_state(s, &st);
     const lce_state_var *l0 = lce_state_find(&st, "shade.lit0"), *l1 = lce_state_find(&st, "shade.lit1");
     ck_assert(l0 && l1 && l0->n == l1->n);
     const double *a = l0->ptr, *b = l1->ptr;
     int any = 0;
     for (int i = 0; i < s->n_cs; i++) {
         if (!(s->lit[i] > 0.0)) continue;
-        c->worst = fmax(c->worst, fabs(a[i] - b[i]) / s->lit[i]);
+        *worst = fmax(*worst, fabs(a[i] - b[i]) / s->lit[i]);
         any |= a[i] < s->lit[i];
     }
-    c->shaded += any;
+    *shaded += any;
 }
 
 START_TEST(the_shaded_light_is_the_light_of_the_shape_reached)
@@ -268,12 +267,17 @@ START_TEST(the_shaded_light_is_the_light_of_the_shape_reached)
     for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++) set(&p, kv[i]);
     lce_split *s = lce_split_alloc(&p, NULL);
     ck_assert_ptr_nonnull(s);
-    shade_consistency c = {0.0, 0};
-    ck_assert_int_eq(run_to(s, 6.0, consistency_probe, &c), LCE_OK);
+    double worst = 0.0;
+    int shaded = 0;
+    for (int k = 0; k < 60; k++) {   /* steady light: fixed steps to 6 s */
+        ck_assert_int_eq(lce_split_step(s, p.dt, k == 0), LCE_OK);
+        lce_split_accept(s, p.dt);
+        consistency_check(s, &worst, &shaded);
+    }
     fprintf(stderr, "shaded light at the step's end against the shape reached: %d shaded states, largest "
-            "difference %.2e of the unshaded light\n", c.shaded, c.worst);
-    ck_assert_int_gt(c.shaded, 20);
-    ck_assert_double_lt(c.worst, 1e-2);   /* measured 1.1e-3 (an edge moves with the last iterate) */
+            "difference %.2e of the unshaded light\n", shaded, worst);
+    ck_assert_int_gt(shaded, 20);
+    ck_assert_double_lt(worst, 1e-2);   /* measured 1.1e-3 (an edge moves with the last iterate) */
     lce_split_free(s);
 }
 END_TEST
