@@ -127,7 +127,7 @@ done
 # Every suite but test_regress, the quick ones that see the most first (a killed mutant
 # stops at its first failing suite; the verdict does not depend on the order).
 ORDER=""
-for t in columns photochem light hard output heat accuracy faults split rod; do
+for t in review columns photochem light hard output heat accuracy faults split rod; do
   [ -x "$WORK/base/build/tests/test_$t" ] && ORDER="$ORDER build/tests/test_$t"
 done
 for t in "$WORK"/base/build/tests/test_*; do
