@@ -379,7 +379,8 @@ static void sweep_cell(const char *text, const char *name, char *out, size_t len
 START_TEST(sweep_tsv_copies_each_record_field_from_its_own)
 {
     /* a one-point sweep run, then its record rewritten by hand with distinct values:
-     * `collect` puts each under its own column */
+     * `collect` puts each under its own column; then the point made a failed run by hand
+     * (a partial summary with metrics): no metrics in its row */
     char spec[PATH_MAX + 32], dir[PATH_MAX + 32], path[PATH_MAX + 64], v[256];
     snprintf(spec, sizeof spec, "%s/t.sweep", TMP);
     snprintf(dir, sizeof dir, "%s/sw", TMP);
@@ -423,6 +424,41 @@ START_TEST(sweep_tsv_copies_each_record_field_from_its_own)
     ck_assert_str_eq(v, "node-7");
     sweep_cell(t, "status", v, sizeof v);
     ck_assert_str_eq(v, "complete");
+    free(t);
+    /* the same point as a failed run: its summary under the partial name, with metrics of
+     * the unfinished window, its record failed -- sweep.tsv shows no metrics for it */
+    char a[PATH_MAX + 64], b[PATH_MAX + 64];
+    snprintf(a, sizeof a, "%s/points/0000/summary.tsv", dir);
+    snprintf(b, sizeof b, "%s/points/0000/summary.partial.tsv", dir);
+    ck_assert_int_eq(rename(a, b), 0);
+    FILE *f = fopen(b, "a");
+    ck_assert_ptr_nonnull(f);
+    fputs("osc_state\tlimit_cycle\nosc_freq_Hz\t18.7\nosc_amp_m\t1e-3\n", f);
+    fclose(f);
+    snprintf(a, sizeof a, "%s/points/0000/point.tsv", dir);
+    rec = read_all(a, &n);
+    ck_assert_ptr_nonnull(rec);
+    char *st = strstr(rec, "\nstatus\t");
+    ck_assert_ptr_nonnull(st);
+    char *eol = strchr(st + 1, '\n');
+    char *fixed = malloc(n + 64);
+    snprintf(fixed, n + 64, "%.*s\nstatus\tfailed%s", (int)(st - rec), rec, eol ? eol : "\n");
+    write_file(a, fixed);
+    free(fixed);
+    free(rec);
+    char opath[PATH_MAX + 64];
+    snprintf(opath, sizeof opath, "%s/o2.txt", TMP);
+    ck_assert_int_ne(bin_wait(bin_spawn(BIN, ROOT, cargs, opath, epath)), 0);
+    t = read_all(path, &n);
+    ck_assert_ptr_nonnull(t);
+    sweep_cell(t, "status", v, sizeof v);
+    ck_assert_str_eq(v, "failed");
+    sweep_cell(t, "osc_state", v, sizeof v);
+    ck_assert_str_eq(v, "-");
+    sweep_cell(t, "osc_freq_Hz", v, sizeof v);
+    ck_assert_str_eq(v, "nan");
+    sweep_cell(t, "cpu_s", v, sizeof v);
+    ck_assert_str_eq(v, "3.25");
     free(t);
 }
 END_TEST
