@@ -2,17 +2,20 @@
  * it (issue 21 item 6: a review planted 18 bugs there, 11 passed the whole suite).  Each
  * case names the kind of bug it catches; tests/mutants.txt plants them (the review-*
  * entries and those after them), docs/accuracy.md lists which case kills which.
- *   - tol's claims: the order the rod's method shows (measured on n_s = 4..32 against
- *     n_s = 128), the first mode's frequency against the frequency equation of a
- *     cantilever with a tip mass;
- *   - self-shadowing with two Gauss sections: the shadow polyline holds every section;
- *   - outputs: the stress with Kelvin-Voigt eta against the exact series solution of a
- *     clamped-clamped bar half strained; the per-cycle kinetic energy against the sup of
- *     a hand-made series over each cycle; sweep.tsv's cpu_s against a hand-written record;
+ *   - tol's claims and bounds: the order the rod's method shows (n_s = 8, 16 against
+ *     n_s = 128) against lce_rod_default_order; the vibration budget's first frequency
+ *     against the frequency equation of a cantilever with a tip mass; the turning and
+ *     release bounds against the rod's own tip angle and deflection under tip loads,
+ *     gravity and a tip mass; an axial tip load's stretch F L/(E A);
+ *   - self-shadowing: the polyline holds every Gauss section (quad_s = 2); the light a
+ *     step ends with is the shading of the shape it reaches;
+ *   - outputs: the stress with Kelvin-Voigt eta against the exact solution of a
+ *     clamped-clamped bar half strained; the per-cycle kinetic energy against the sup
+ *     within each cycle of a hand-made series; sweep.tsv against a hand-written record;
  *   - non-default settings: the steady temperature with T_env != T_0 (a shift of T_env
- *     shifts T by as much, exactly); generalized-alpha's local error constant against the
- *     true local error of one step of the oscillator; decay = off's bound under partial
- *     light against decay = on;
+ *     shifts T by as much, exactly; the full system's fixed point); generalized-alpha's
+ *     local error constant against the true local error of one step of the oscillator;
+ *     decay = off's bound under partial light against decay = on;
  *   - both sides of a refusal: log(a, b, n) with b <= 0, dt_min = dt accepted;
  *   - the narrow ones, with a margin: a release's free fall against -g t^2/2; the grid of
  *     stability --find (its points by hand; a crossing in the last interval found). */
