@@ -664,10 +664,14 @@ START_TEST(a_release_falls_freely_at_first)
         lce_rod *r = lce_rod_alloc(&p, S, n, NULL);
         ck_assert_ptr_nonnull(r);
         const double dt = 1e-6;
-        double worst = 0.0, mean = 0.0;
+        double worst = 0.0, mean = 0.0, kin = 0.0;
         for (int k = 1; k <= 40; k++) {
+            const double vy0 = r->vy[n];
             ck_assert_int_eq(lce_rod_step(r, dt, z, z), LCE_OK);
             lce_rod_accept(r);
+            /* rho_inf = 1: the reported acceleration is the step mean (rod.h), the
+             * trapezoid's (v_{n+1} - v_n)/dt */
+            if (c == 0) kin = fmax(kin, fabs(r->ay[n] - (r->vy[n] - vy0) / dt) / p.gravity);
             const double t = k * dt, want = -0.5 * p.gravity * t * t;
             if (k >= 4) worst = fmax(worst, fabs(r->y[n] / want - 1.0));
             if (k >= 4) mean += (r->y[n] / want - 1.0) / 37.0;
@@ -676,6 +680,10 @@ START_TEST(a_release_falls_freely_at_first)
                 "%+.2e (t = 4..40 us)\n", RHO[c], worst, mean);
         ck_assert_double_lt(worst, 1e-2);
         ck_assert_double_lt(fabs(mean), 1e-3);
+        if (c == 0) {
+            fprintf(stderr, "  its reported tip acceleration against (v_{n+1} - v_n)/dt: %.2e g\n", kin);
+            ck_assert_double_lt(kin, 1e-9);
+        }
         lce_rod_free(r);
     }
 }
