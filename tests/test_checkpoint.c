@@ -78,9 +78,9 @@ static void write_one(lce_split *s, const char *dir)
 
 /* the scenes and variants that carry more state: Newton with gravity (the LU reuse),
  * shading (and a beam curled into its own shadow by the checkpoint: the shade history
- * then enters the next steps), decay = off's bound, damping, decay with CN heat */
+ * then enters the next steps), decay = off's bound (its largest value before the checkpoint), damping, decay with CN heat */
 static const struct { const char *scene, *kv; } RT[] = {
-    {"bend", "shadow=on C_ch=1e-1"}, {"photostress", "decay=off"},
+    {"bend", "shadow=on C_ch=1e-1"}, {"photostress", "decay=off effects=thermal"},
     {"photostress", NULL}, {"bend", NULL}, {"oscill", NULL}, {"bend", "gravity=9.81"},
     {"bend", "shadow=on"}, {"oscill", "damping=0.5"}, {"photostress", "decay=on"}, {"bend", "heat_model=cn"},
     {"oscill", "rho_inf=0.8"}, {"oscill", "eta=2e3"}, {"oscill", "tip_mass=2e-7"}, {"bend", "tip_force_y=1e-7"}};
@@ -129,14 +129,16 @@ START_TEST(round_trip_and_next_steps)
             ck_assert_int_eq(lce_split_step(b, p.dt, 0), LCE_OK);
             lce_split_accept(a, p.dt);
             lce_split_accept(b, p.dt);
+            /* decay = off's bound is the largest over every step taken, also before the
+             * checkpoint (photostress, thermal: at 1.05 s, in the dark after the first
+             * pulse, the largest was at 0.25 s; the next pulse starts at 1.2 s) */
+            if (i == 0)
+                ck_assert(lce_split_decay_bound(a, NULL, NULL, NULL) == lce_split_decay_bound(b, NULL, NULL, NULL));
         }
         nx = state_bytes(a, x, sizeof x);
         ny = state_bytes(b, y, sizeof y);
         ck_assert_msg(nx == ny && !memcmp(x, y, nx), "%s %s: the restored solver's next steps differ", RT[k].scene,
                       RT[k].kv ? RT[k].kv : "");
-        /* decay = off's bound is the largest over every step taken, also before the
-         * checkpoint (photostress at 1 s: after the first pulse, whose end it was) */
-        ck_assert(lce_split_decay_bound(a, NULL, NULL, NULL) == lce_split_decay_bound(b, NULL, NULL, NULL));
         lce_split_stats sa;
         lce_split_get_stats(a, &sa);
         fprintf(stderr, "%s %s: restored state and 5 further steps bit-identical (%zu bytes; %ld shaded steps)\n",
