@@ -12,8 +12,8 @@
  * the angle fed to the light equals the angle the rod returns to split_tol.
  * Error estimate (adapt = on): the trapezoid-type local error h^3/12 y''' of the strain
  * moments, y''' from the third divided difference over the last accepted steps; in
- * dynamics also Newmark's (beta - 1/6) h^2 |a_{n+1} - a_n| (Zienkiewicz-Xie) with the
- * time integrator's beta (rod.h err_coef) and accelerations a_{n+1-am}.
+ * dynamics also (beta - 1/6 + (am - af)/2) h^2 |a_{n+1} - a_n| (Zienkiewicz-Xie's, for
+ * generalized-alpha's shifted a_n: rod.h err_coef) with accelerations a_{n+1-am}.
  * The summary lines of a run and the advice for a failed one: split_summary.c.
  */
 #include "split_impl.h"
@@ -336,7 +336,7 @@ static double est_error(lce_split *s, double dt)
     const lce_params *p = s->p;
     double err = -1.0;
     if (p->inertia && s->st.steps > 0) {
-        /* Newmark / generalized-alpha: e ~ (beta - 1/6) dt^2 |a_{n+1} - a_n| */
+        /* Newmark / generalized-alpha: e ~ err_coef dt^2 |a_{n+1} - a_n| (rod.h) */
         err = 0.0;
         double c = dt * dt * s->rod->err_coef;
         for (int i = 0; i <= s->n_s; i++) {
