@@ -120,7 +120,7 @@ START_TEST(round_trip_and_next_steps)
         lce_split_state(b, &st);
         ck_assert_msg(lce_ckpt_restore(c, &st, err, sizeof err) == LCE_OK, "%s", err);
         lce_ckpt_free(c);
-        static unsigned char x[1 << 20], y[1 << 20];
+        static unsigned char x[1 << 22], y[1 << 22];   /* tol may choose many elements (a curled, shaded beam) */
         size_t nx = state_bytes(a, x, sizeof x), ny = state_bytes(b, y, sizeof y);
         ck_assert(nx == ny && !memcmp(x, y, nx));
         /* and the same next steps, bit for bit (fixed steps, no switch in between) */
